@@ -324,7 +324,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
       const double t = tick * dt;
       if (tick % scan_every == 0) {
         auto t0 = Clock::now();
-        scan = lidar.scan(vehicle.sensorPose(), t);
+        lidar.scan(vehicle.sensorPose(), t, scan);
         have_scan = true;
         st.lidar += secondsSince(t0);
         t0 = Clock::now();

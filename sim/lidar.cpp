@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -177,7 +176,7 @@ std::vector<double> lidarVerticalAnglesDeg(const LidarParams& p) {
 }  // namespace
 
 Lidar::Lidar(const RayScene& scene, const LidarParams& params, std::uint64_t seed)
-    : scene_(scene), params_(params), rng_(seed) {
+    : scene_(scene), params_(params), noise_(seed) {
   if (params_.vertical_angles_deg.empty() && params_.channels < 1)
     throw std::invalid_argument("lidar.channels must be >= 1 (got " + std::to_string(params_.channels) + ")");
   if (params_.azimuth_samples < 1)
@@ -220,6 +219,11 @@ std::vector<double> Lidar::verticalAnglesDeg() const { return lidarVerticalAngle
 
 Scan Lidar::scan(const Pose& sensor_pose, double time_s) {
   Scan s;
+  scan(sensor_pose, time_s, s);
+  return s;
+}
+
+void Lidar::scan(const Pose& sensor_pose, double time_s, Scan& s) {
   s.time_s = time_s;
   s.sensor_pose = sensor_pose;
   const int n = static_cast<int>(dirs_.size());
@@ -231,7 +235,7 @@ Scan Lidar::scan(const Pose& sensor_pose, double time_s) {
   scene_.castMany(o, trace_dirs_.data(), n, tmin, tmax, trace_dist_.data());
 
   s.rays.resize(n);
-  std::normal_distribution<double> noise(0.0, params_.noise_sigma);
+  const float sigma = static_cast<float>(params_.noise_sigma);
   const bool noisy = params_.noise_sigma > 0.0;
   // Noise is drawn in trace order: deterministic for a given seed and scan sequence.
   for (int k = 0; k < n; ++k) {
@@ -239,7 +243,7 @@ Scan Lidar::scan(const Pose& sensor_pose, double time_s) {
     const float d = trace_dist_[k];
     r.hit = d < kInf;
     if (r.hit) {
-      float range = noisy ? d + static_cast<float>(noise(rng_)) : d;
+      const float range = noisy ? d + sigma * static_cast<float>(noise_()) : d;
       r.range = std::clamp(range, tmin, tmax);
     } else {
       r.range = tmax;
@@ -247,7 +251,6 @@ Scan Lidar::scan(const Pose& sensor_pose, double time_s) {
     r.p_sensor = dirs_[order_[k]] * r.range;
     r.p_world = o + trace_dirs_[k] * r.range;
   }
-  return s;
 }
 
 }  // namespace explore

@@ -1,11 +1,11 @@
 #pragma once
 // Embree-raycast spinning LiDAR. Defaults: Velodyne VLP-16 as in the CMU environment.
 #include "detector/types.hpp"
+#include "sim/normal_sampler.hpp"
 #include "sim/world.hpp"
 
 #include <cstdint>
 #include <memory>
-#include <random>
 #include <vector>
 
 namespace explore {
@@ -70,11 +70,13 @@ class Lidar {
   std::vector<double> verticalAnglesDeg() const;
   // One full revolution from sensor_pose (taken as instantaneous).
   Scan scan(const Pose& sensor_pose, double time_s);
+  // Same, into `out`, reusing its storage (the episode's per-scan path: no allocation).
+  void scan(const Pose& sensor_pose, double time_s, Scan& out);
 
  private:
   const RayScene& scene_;
   LidarParams params_;
-  std::mt19937_64 rng_;                 // range noise, seeded
+  NormalSampler noise_;                 // range noise, seeded
   int channels_ = 0;
   std::vector<Eigen::Vector3f> dirs_;   // unit directions in the sensor frame, rays[] order
   std::vector<int> order_;              // trace order -> ray index (coherent 16-ray tiles)

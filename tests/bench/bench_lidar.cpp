@@ -43,8 +43,9 @@ void BM_Scan(benchmark::State& state) {
   Fixture& f = synthetic(static_cast<int>(state.range(0)));
   Lidar lidar(*f.scene, LidarParams{}, 1);
   std::size_t i = 0, rays = 0, hits = 0;
+  Scan s;  // reused, as the episode does
   for (auto _ : state) {
-    const Scan s = lidar.scan(f.poses[i++ % f.poses.size()], 0.0);
+    lidar.scan(f.poses[i++ % f.poses.size()], 0.0, s);
     rays += s.rays.size();
     hits += s.rays[i % s.rays.size()].hit;
     benchmark::DoNotOptimize(s.rays.data());
@@ -110,8 +111,9 @@ void BM_WorldScan(benchmark::State& state, const std::string& name, double sigma
   params.noise_sigma = sigma;
   Lidar lidar(*f.scene, params, 1);
   std::size_t i = 0, rays = 0, hits = 0;
+  Scan s;  // reused, as the episode does
   for (auto _ : state) {
-    const Scan s = lidar.scan(f.poses[i++ % f.poses.size()], 0.0);
+    lidar.scan(f.poses[i++ % f.poses.size()], 0.0, s);
     rays += s.rays.size();
     for (const ScanRay& r : s.rays) hits += r.hit;
     benchmark::DoNotOptimize(s.rays.data());
