@@ -360,7 +360,11 @@ struct ExplorationPlanner::Impl {
           planned_out = true;
         } else {
           std::vector<Eigen::Vector3d> pts{rp};
-          for (int id : s.nodes) pts.push_back(graph.position(id));
+          // A start node the robot already stands at (within merge_radius) is not
+          // driven to: replanned every cycle, it is often just behind the robot, and
+          // turning back to it each time made the robot spin in place for minutes.
+          const bool at_first = s.nodes.size() > 1 && (graph.position(s.nodes.front()) - rp).head<2>().norm() <= pp.merge_radius;
+          for (size_t k = at_first ? 1 : 0; k < s.nodes.size(); ++k) pts.push_back(graph.position(s.nodes[k]));
           path = shortcut(pts, check, area);
           follower.setPath(path);
           stats.path_length = s.cost;

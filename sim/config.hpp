@@ -8,6 +8,7 @@
 #include "detector/local_view.hpp"
 #include "detector/map.hpp"
 #include "planner/planner.hpp"
+#include "planner/safety_filter.hpp"
 #include "sim/lidar.hpp"
 #include "sim/vehicle.hpp"
 
@@ -67,6 +68,8 @@ struct Config {
   DsvpParams dsvp;
   PlannerParams planner;
   FollowerParams follower;
+  SafetyParams safety;
+  ObstacleGridParams obstacle_grid;
   EpisodeParams episode;
   RenderParams render;
 
@@ -82,6 +85,8 @@ struct Config {
     v.section("dsvp", dsvp);
     v.section("planner", planner);
     v.section("follower", follower);
+    v.section("safety", safety);
+    v.section("obstacle_grid", obstacle_grid);
     v.section("episode", episode);
     v.section("render", render);
   }

@@ -213,6 +213,7 @@ std::string summaryToJson(const EpisodeSummary& s) {
   for (size_t i = 0; i < s.collision_times_s.size(); ++i) o << (i ? ", " : "") << num(s.collision_times_s[i], 3);
   o << "],\n";
   o << "  \"goals_abandoned\": " << s.goals_abandoned << ",\n";
+  o << "  \"safety_vetoes\": " << s.safety_vetoes << ",\n";
   o << "  \"status\": " << jsonString(s.status) << ",\n";
   o << "  \"reason\": " << jsonString(s.reason) << ",\n";
   const StageTimes& t = s.stages;
@@ -332,6 +333,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
         if (tick == 0) seedStartGround(map, vehicle.pose(), config.episode.start_ground_radius);
         st.map_insert += secondsSince(t0);
         t0 = Clock::now();
+        autonomy.observe(scan, vehicle.pose());
         explored.addScan(scan);
         for (const ScanRay& r : scan.rays)
           if (r.hit && world.bounds.contains(r.p_world.cast<double>())) explored_in_bounds.addPoint(r.p_world);
@@ -460,6 +462,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
   }
   sum.collisions = vehicle.collisions();
   sum.goals_abandoned = autonomy.goalsAbandoned();
+  sum.safety_vetoes = autonomy.safetyVetoes();
   st.planner += autonomy.commandSeconds();
 
   try {

@@ -74,6 +74,7 @@ struct EpisodeSummary {
   long collisions = 0;
   std::vector<double> collision_times_s;  // sim time of each collision event (first 100)
   long goals_abandoned = 0;
+  long safety_vetoes = 0;  // physics steps whose command the safety layer replaced
   std::string status;  // complete | timeout | interrupted | error
   std::string reason;  // why the run ended, one line
   StageTimes stages;
@@ -106,6 +107,8 @@ struct WindowRecord {
 class Autonomy {
  public:
   virtual ~Autonomy() = default;
+  // Each scan as it is taken, with the robot's pose then (perception outside the map).
+  virtual void observe(const Scan& /*scan*/, const Pose& /*robot*/) {}
   // One planning cycle; returns the window's counters when a detector ran.
   virtual std::optional<WindowRecord> plan(const PlanningInput& in) = 0;
   // Velocity command for this physics step.
@@ -113,6 +116,8 @@ class Autonomy {
   // No frontier left anywhere: the run ends with status `complete`.
   virtual bool complete() const = 0;
   virtual long goalsAbandoned() const { return 0; }
+  // Commands the safety layer replaced by a safer one (0 without one).
+  virtual long safetyVetoes() const { return 0; }
   // The latest detector window (for snapshots), or null.
   virtual const WindowResult* lastWindow() const { return nullptr; }
   // Wall seconds spent in command() so far (planner stage of the profile).

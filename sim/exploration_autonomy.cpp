@@ -4,6 +4,8 @@
 #include "detector/dsvp_detector.hpp"
 #include "detector/local_view.hpp"
 #include "planner/exploration_planner.hpp"
+#include "planner/obstacle_grid.hpp"
+#include "planner/safety_filter.hpp"
 #include "sim/episode.hpp"
 
 #include <algorithm>
@@ -26,6 +28,8 @@ class ExplorationAutonomy : public Autonomy {
         bounds_(bounds),
         planner_(c.planner, c.follower),
         view_(c.terrain),
+        grid_(c.obstacle_grid, bounds),
+        safety_(c.safety, SafetyBody{c.vehicle.length, c.vehicle.width, c.vehicle.max_accel, c.vehicle.max_speed}),
         // The view covers every window either detector can choose: Ada's window is
         // the rectangle of the scan points within the mapping range, DSVP's is
         // +-half_extent; plus the terrain margin for edges leaving the window.
@@ -63,13 +67,18 @@ class ExplorationAutonomy : public Autonomy {
 
   VelocityCommand command(const Pose& robot, double time_s, double dt) override {
     const auto t0 = Clock::now();
-    const VelocityCommand c = planner_.command(robot, time_s, dt);
+    VelocityCommand c = planner_.command(robot, time_s, dt);
+    // Before the first planning cycle there is no view: the planner has no goal yet.
+    if (has_window_) c = safety_.filter(view_, &grid_, robot, c, dt);
     command_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
     return c;
   }
 
+  void observe(const Scan& scan, const Pose& robot) override { grid_.insert(scan, robot.position.z()); }
+
   bool complete() const override { return planner_.status() == PlannerStatus::Complete; }
   long goalsAbandoned() const override { return planner_.goalsAbandoned(); }
+  long safetyVetoes() const override { return safety_.stats().vetoed; }
   const WindowResult* lastWindow() const override { return has_window_ ? &window_ : nullptr; }
   double commandSeconds() const override { return command_s_; }
 
@@ -78,6 +87,8 @@ class ExplorationAutonomy : public Autonomy {
   Rect bounds_;
   ExplorationPlanner planner_;
   LocalView view_;
+  ObstacleGrid grid_;
+  SafetyFilter safety_;
   double half_;
   WindowResult window_;
   bool has_window_ = false;

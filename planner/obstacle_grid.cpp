@@ -1,0 +1,67 @@
+#include "planner/obstacle_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace explore {
+
+ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds) : p_(params) {
+  if (!(p_.cell > 0.0)) throw std::invalid_argument("obstacle grid: cell must be > 0");
+  origin_ = bounds.min;
+  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / p_.cell)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / p_.cell)));
+  cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), Cell{});
+}
+
+bool ObstacleGrid::index(double x, double y, int& ix, int& iy) const {
+  const double fx = std::floor((x - origin_.x()) / p_.cell), fy = std::floor((y - origin_.y()) / p_.cell);
+  if (!(fx >= 0 && fy >= 0 && fx < nx_ && fy < ny_)) return false;
+  ix = static_cast<int>(fx);
+  iy = static_cast<int>(fy);
+  return true;
+}
+
+void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
+  int ix, iy;
+  if (!index(p.x(), p.y(), ix, iy)) return;
+  Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+  c.zmin = std::min(c.zmin, p.z());
+  c.zmax = std::max(c.zmax, p.z());
+}
+
+void ObstacleGrid::insert(const Scan& scan, double ground_z) {
+  const Eigen::Vector3f o = scan.origin().cast<float>();
+  const float r2 = static_cast<float>(p_.max_range * p_.max_range);
+  const float lo = static_cast<float>(ground_z - p_.band_below), hi = static_cast<float>(ground_z + p_.band_above);
+  for (const ScanRay& r : scan.rays) {
+    if (!r.hit) continue;
+    const Eigen::Vector3f& q = r.p_world;
+    if (q.z() < lo || q.z() > hi) continue;
+    if ((q - o).head<2>().squaredNorm() > r2) continue;
+    addPoint(q);
+  }
+}
+
+bool ObstacleGrid::obstacle(double x, double y) const {
+  int ix, iy;
+  if (!index(x, y, ix, iy)) return false;
+  const Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+  return c.zmax - c.zmin > p_.obstacle_height;
+}
+
+void ObstacleGrid::obstaclesNear(const Eigen::Vector2d& p, double radius, std::vector<Eigen::Vector2d>& out) const {
+  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - radius - origin_.x()) / p_.cell)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - radius - origin_.y()) / p_.cell)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + radius - origin_.x()) / p_.cell)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + radius - origin_.y()) / p_.cell)));
+  const float h = static_cast<float>(p_.obstacle_height);
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+      if (c.zmax - c.zmin > h)
+        out.push_back(origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell));
+    }
+}
+
+}  // namespace explore

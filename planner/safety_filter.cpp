@@ -1,0 +1,135 @@
+#include "planner/safety_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace explore {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEscapeHold = 0.5;  // s an escape motion is kept up once it starts
+}  // namespace
+
+SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body) : p_(params), body_(body) {}
+
+void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius) {
+  cells_.clear();
+  if (grid) {
+    scratch_.clear();
+    grid->obstaclesNear(p, radius, scratch_);
+    for (const auto& c : scratch_) cells_.emplace_back(c.x(), c.y(), 0.5 * grid->cellSize());
+  }
+  if (view.nx() <= 0 || view.ny() <= 0) return;
+  const double s = view.cellSize();
+  const Eigen::Vector2d o = view.cellCentre(0, 0);
+  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - radius - o.x()) / s)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - radius - o.y()) / s)));
+  const int x1 = std::min(view.nx() - 1, static_cast<int>(std::ceil((p.x() + radius - o.x()) / s)));
+  const int y1 = std::min(view.ny() - 1, static_cast<int>(std::ceil((p.y() + radius - o.y()) / s)));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (view.at(ix, iy).obstacle) {
+        const Eigen::Vector2d c = view.cellCentre(ix, iy);
+        cells_.emplace_back(c.x(), c.y(), 0.5 * s);
+      }
+}
+
+double SafetyFilter::distance(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double yaw) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d d = cell.head<2>() - p;
+  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();
+  const double ex = std::max(std::abs(lx) - 0.5 * body_.length, 0.0);
+  const double ey = std::max(std::abs(ly) - 0.5 * body_.width, 0.0);
+  return std::max(0.0, std::hypot(ex, ey) - cell.z());
+}
+
+double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius) {
+  gather(view, grid, robot.position.head<2>(), radius);
+  double best = kInf;
+  for (const auto& c : cells_) best = std::min(best, distance(c, robot.position.head<2>(), robot.yaw));
+  return best;
+}
+
+double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const VelocityCommand& c) const {
+  const double a = std::max(body_.max_accel, 1e-3), h = std::max(p_.step_s, 1e-3);
+  Eigen::Vector2d p = p0;
+  double yaw = yaw0, v = speed_, best = kInf;
+  // Held for hold_s, then a straight stop: the filter can always choose to stop next tick.
+  for (double t = h; t <= p_.hold_s + 1e-9 || std::abs(v) > 1e-9; t += h) {
+    const bool hold = t <= p_.hold_s + 1e-9;
+    const double target = hold ? c.forward : 0.0;
+    const double v1 = std::clamp(target, v - a * h, v + a * h);
+    const double w = hold ? c.yaw_rate : 0.0;
+    const double mid = yaw + 0.5 * w * h;  // midpoint rule on the arc
+    p += 0.5 * (v + v1) * h * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+    yaw += w * h;
+    v = v1;
+    for (const auto& cell : cells_) best = std::min(best, distance(cell, p, yaw));
+  }
+  return best;
+}
+
+VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* grid, const Pose& robot,
+                                     const VelocityCommand& desired, double dt) {
+  VelocityCommand out = desired;
+  ++stats_.commands;
+  const bool wants_motion = std::abs(desired.forward) > 1e-6 || std::abs(desired.yaw_rate) > 1e-6;
+  bool forced_stop = false;
+  if (p_.enabled && wants_motion) {
+    const Eigen::Vector2d p = robot.position.head<2>();
+    const double a = std::max(body_.max_accel, 1e-3);
+    const double vmax = std::max({body_.max_speed, std::abs(speed_), std::abs(desired.forward)});
+    const double reach = vmax * p_.hold_s + vmax * vmax / (2.0 * a) + p_.step_s * vmax;
+    const double half_diag = 0.5 * std::hypot(body_.length, body_.width);
+    gather(view, grid, p, half_diag + p_.clearance + reach + 0.25);
+    if (!cells_.empty()) {
+      double now = kInf;
+      for (const auto& c : cells_) now = std::min(now, distance(c, p, robot.yaw));
+      // Already closer than the clearance (a narrow passage, or the view changed):
+      // anything that does not bring the body closer still goes.
+      const double need = std::min(p_.clearance, now - p_.tolerance);
+      std::vector<VelocityCommand> options{desired};
+      if (std::abs(desired.forward) > 1e-6) {
+        options.push_back({0.5 * desired.forward, desired.yaw_rate});
+        options.push_back({0.25 * desired.forward, desired.yaw_rate});
+        if (std::abs(desired.yaw_rate) > 1e-6) options.push_back({0.0, desired.yaw_rate});
+      }
+      std::vector<double> margin;
+      out = VelocityCommand{};
+      forced_stop = true;
+      for (const VelocityCommand& c : options) {
+        margin.push_back(rollout(p, robot.yaw, c));
+        if (margin.back() >= need) {
+          out = c;
+          forced_stop = false;
+          break;
+        }
+      }
+      // Held at a stop for escape_s although a motion is wanted (obstacles on every
+      // side, e.g. after the view changed under the robot): the motion that keeps the
+      // most clearance goes for a moment, so that the run never hangs here.
+      if (forced_stop && (stopped_for_ >= p_.escape_s || escape_left_ > 0.0)) {
+        if (escape_left_ <= 0.0) {
+          escape_left_ = kEscapeHold;
+          ++stats_.escapes;
+        }
+        const auto best = std::max_element(margin.begin(), margin.end()) - margin.begin();
+        out = options[static_cast<std::size_t>(best)];
+        forced_stop = false;
+        escape_left_ -= dt;
+      } else if (!forced_stop) {
+        escape_left_ = 0.0;
+      }
+      const bool changed = out.forward != desired.forward || out.yaw_rate != desired.yaw_rate;
+      stats_.vetoed += changed;
+      stats_.stops += forced_stop;
+    }
+  }
+  stopped_for_ = forced_stop ? stopped_for_ + dt : 0.0;
+  const double dv = std::max(body_.max_accel, 1e-3) * dt;
+  speed_ = std::clamp(std::clamp(out.forward, -body_.max_speed, body_.max_speed), speed_ - dv, speed_ + dv);
+  return out;
+}
+
+}  // namespace explore

@@ -1,0 +1,98 @@
+#pragma once
+// Reactive safety layer between the path follower and the vehicle, as the CMU
+// local planner checks its paths against the latest obstacles: every command is
+// rolled out (held for hold_s, then braking at the vehicle's deceleration) and
+// refused when the body would come closer than `clearance` to an obstacle: a cell
+// of the fine ObstacleGrid (raw LiDAR points), or an obstacle column of the 2.5D
+// view. Slower arcs, turning in place and stopping are tried instead, in that order.
+//
+// Why: the roadmap edges are checked with a circular footprint, but the follower
+// strays from them (arcs while it turns, corners), edges are checked once and
+// kept, and thin trunks (0.26 m in the forest) fill a single 0.35 m cell. Without
+// this layer long runs touched trunks and corners a few times per 10 minutes.
+#include "detector/local_view.hpp"
+#include "detector/types.hpp"
+#include "planner/obstacle_grid.hpp"
+#include "planner/planner.hpp"
+
+#include <utility>
+#include <vector>
+
+namespace explore {
+
+struct SafetyParams {
+  bool enabled = true;
+  // m between an obstacle cell (its centre less half a cell) and the body rectangle.
+  // Our choice: the planner's footprint (0.65 m around the centre) leaves 0.23 m from
+  // a view cell's centre to the corners of a 0.6 m body, i.e. 0.06 m past its half cell;
+  // at the sides 0.35 m. Fine grid cells (0.1 m half) keep 0.1 m more.
+  double clearance = 0.1;
+  double hold_s = 0.25;    // s a candidate command is assumed held before braking (replanned every tick)
+  double step_s = 0.05;    // s between rolled-out poses
+  double tolerance = 0.01; // m; a command that does not bring the body closer than this is allowed
+  double escape_s = 2.0;      // s held at a stop with a motion wanted: then the least bad motion goes
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("clearance", clearance);
+    v("hold_s", hold_s);
+    v("step_s", step_s);
+    v("tolerance", tolerance);
+    v("escape_s", escape_s);
+  }
+};
+
+// The body the filter protects (from the vehicle's parameters).
+struct SafetyBody {
+  double length = 0.6;     // m (CMU footprint)
+  double width = 0.6;      // m
+  double max_accel = 2.5;  // m/s^2, also the braking deceleration
+  double max_speed = 2.0;  // m/s
+};
+
+struct SafetyStats {
+  long commands = 0;  // commands checked
+  long vetoed = 0;    // commands replaced by a safer one
+  long stops = 0;     // commands replaced by a stop (nothing else was safe)
+  long escapes = 0;   // least-bad motions after escape_s at a stop
+};
+
+class SafetyFilter {
+ public:
+  SafetyFilter(const SafetyParams& params = {}, const SafetyBody& body = {});
+
+  // The command to send instead of `desired`, for the robot at `robot` (x, y, yaw)
+  // with obstacles from `grid` (may be null) and the obstacle columns of `view`.
+  // dt: time until the next call (one physics step); the filter keeps its own model
+  // of the vehicle's ramped forward speed. Cells the planner refuses for other
+  // reasons (slopes, steps, surfaces inferred over unknown voxels) are no collisions.
+  VelocityCommand filter(const LocalView& view, const ObstacleGrid* grid, const Pose& robot,
+                         const VelocityCommand& desired, double dt);
+
+  // Smallest gap (m) between an obstacle cell and the body of `robot` (0 when they
+  // overlap); +inf when none is within `radius` of its centre.
+  double clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius);
+
+  const SafetyStats& stats() const { return stats_; }
+  double modelSpeed() const { return speed_; }
+
+ private:
+  // The minimum over the roll-out of the distance to the gathered cells.
+  double rollout(const Eigen::Vector2d& p, double yaw, const VelocityCommand& c) const;
+  // Gap between the square cell (x, y, half size) and the body at p, yaw.
+  double distance(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double yaw) const;
+
+  SafetyParams p_;
+  SafetyBody body_;
+  void gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius);
+
+  double speed_ = 0.0;                  // modelled forward speed (m/s)
+  double stopped_for_ = 0.0;            // s at a forced stop with a motion wanted
+  double escape_left_ = 0.0;            // s of an escape motion still to go
+  std::vector<Eigen::Vector3d> cells_;  // obstacle cells near the robot: x, y, half size (scratch)
+  std::vector<Eigen::Vector2d> scratch_;
+  SafetyStats stats_;
+};
+
+}  // namespace explore
