@@ -93,6 +93,7 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       if (std::abs(desired.forward) > 1e-6) {
         options.push_back({0.5 * desired.forward, desired.yaw_rate});
         options.push_back({0.25 * desired.forward, desired.yaw_rate});
+        options.push_back({0.125 * desired.forward, desired.yaw_rate});
         if (std::abs(desired.yaw_rate) > 1e-6) options.push_back({0.0, desired.yaw_rate});
       }
       std::vector<double> margin;
@@ -106,15 +107,16 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
           break;
         }
       }
-      // Held at a stop for escape_s although a motion is wanted (obstacles on every
-      // side, e.g. after the view changed under the robot): the motion that keeps the
-      // most clearance goes for a moment, so that the run never hangs here.
-      if (forced_stop && (stopped_for_ >= p_.escape_s || escape_left_ > 0.0)) {
+      // Held at a stop for escape_s although a motion is wanted (a passage narrower than
+      // the clearance, or the view changed under the robot): the motion that keeps the
+      // most clearance goes for a moment, if it stays escape_min clear of everything.
+      const auto best = std::max_element(margin.begin(), margin.end()) - margin.begin();
+      if (forced_stop && (stopped_for_ >= p_.escape_s || escape_left_ > 0.0) &&
+          margin[static_cast<std::size_t>(best)] >= p_.escape_min) {
         if (escape_left_ <= 0.0) {
           escape_left_ = kEscapeHold;
           ++stats_.escapes;
         }
-        const auto best = std::max_element(margin.begin(), margin.end()) - margin.begin();
         out = options[static_cast<std::size_t>(best)];
         forced_stop = false;
         escape_left_ -= dt;

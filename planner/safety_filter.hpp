@@ -4,7 +4,8 @@
 // rolled out (held for hold_s, then braking at the vehicle's deceleration) and
 // refused when the body would come closer than `clearance` to an obstacle: a cell
 // of the fine ObstacleGrid (raw LiDAR points), or an obstacle column of the 2.5D
-// view. Slower arcs, turning in place and stopping are tried instead, in that order.
+// view. Slower arcs (1/2, 1/4, 1/8 of the speed), turning in place and stopping are
+// tried instead, in that order.
 //
 // Why: the roadmap edges are checked with a circular footprint, but the follower
 // strays from them (arcs while it turns, corners), edges are checked once and
@@ -31,6 +32,7 @@ struct SafetyParams {
   double step_s = 0.05;    // s between rolled-out poses
   double tolerance = 0.01; // m; a command that does not bring the body closer than this is allowed
   double escape_s = 2.0;      // s held at a stop with a motion wanted: then the least bad motion goes
+  double escape_min = 0.02;   // m; ... but only when it keeps at least this gap
 
   template <class V>
   void visit(V& v) {
@@ -40,6 +42,7 @@ struct SafetyParams {
     v("step_s", step_s);
     v("tolerance", tolerance);
     v("escape_s", escape_s);
+    v("escape_min", escape_min);
   }
 };
 

@@ -1,0 +1,159 @@
+// Safety layer: driving at a wall stops short of it, free space passes untouched,
+// turning in place next to a pole is refused, backing away is allowed, and a robot
+// boxed in escapes after escape_s; the rollout checked against a finely stepped one.
+#include "planner/safety_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace explore {
+namespace {
+
+Rect bounds() {
+  Rect r;
+  r.min = {-20, -20};
+  r.max = {20, 20};
+  return r;
+}
+
+Pose at(double x, double y, double yaw) {
+  Pose p;
+  p.position = {x, y, 0};
+  p.yaw = yaw;
+  return p;
+}
+
+// A vertical strip of points 0..1 m tall at x, from y0 to y1.
+void wallX(ObstacleGrid& g, double x, double y0, double y1) {
+  for (double y = y0; y <= y1; y += 0.05)
+    for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(x), float(y), float(z)});
+}
+void pole(ObstacleGrid& g, double x, double y) {
+  for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(x), float(y), float(z)});
+}
+
+// Unicycle with the vehicle's ramped forward speed (as sim/vehicle.cpp).
+struct Unicycle {
+  Pose pose;
+  double v = 0;
+  void step(const VelocityCommand& c, double dt, double a = 2.5) {
+    v = std::clamp(c.forward, v - a * dt, v + a * dt);
+    pose.yaw += c.yaw_rate * dt;
+    pose.position += v * dt * Eigen::Vector3d(std::cos(pose.yaw), std::sin(pose.yaw), 0);
+  }
+};
+
+TEST(SafetyFilter, FreeSpacePassesUnchanged) {
+  const LocalView view;
+  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  SafetyFilter f;
+  const VelocityCommand c{2.0, 0.3};
+  const VelocityCommand out = f.filter(view, &grid, at(0, 0, 0), c, 0.005);
+  EXPECT_EQ(out.forward, 2.0);
+  EXPECT_EQ(out.yaw_rate, 0.3);
+  EXPECT_EQ(f.stats().vetoed, 0);
+}
+
+TEST(SafetyFilter, FullSpeedAtAWallStopsShortOfIt) {
+  const LocalView view;
+  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  wallX(grid, 5.05, -3, 3);  // its cells span x 5.0..5.2
+  SafetyFilter f;
+  Unicycle u;
+  double closest = 1e9;
+  for (int i = 0; i < 2000; ++i) {  // 10 s of "drive straight at 2 m/s"
+    u.step(f.filter(view, &grid, u.pose, {2.0, 0.0}, 0.005), 0.005);
+    closest = std::min(closest, 5.0 - (u.pose.position.x() + 0.3));  // wall cell edge - body front
+  }
+  EXPECT_GT(closest, 0.0);                          // never touched
+  EXPECT_LT(closest, SafetyParams{}.clearance + 0.15);  // and got reasonably close (not stopped early)
+  EXPECT_NEAR(u.v, 0.0, 1e-9);
+  EXPECT_GT(f.stats().vetoed, 0);
+}
+
+TEST(SafetyFilter, TurningInPlaceNextToAPoleIsRefusedBackingAwayIsNot) {
+  const LocalView view;
+  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  // A pole cell whose near edge is 0.12 m from the body's left side (y = 0.3): a
+  // turn in place swings a corner (0.42 m from the centre) into it.
+  pole(grid, 0.1, 0.52);  // cell y 0.4..0.6, edge at y = 0.4
+  SafetyFilter f;
+  const VelocityCommand turn = f.filter(view, &grid, at(0, 0, 0), {0.0, M_PI / 2}, 0.005);
+  EXPECT_EQ(turn.yaw_rate, 0.0);
+  SafetyFilter g;
+  const VelocityCommand back = g.filter(view, &grid, at(0, 0, 0), {-0.3, 0.0}, 0.005);
+  EXPECT_EQ(back.forward, -0.3);
+  // Far enough from it the same turn goes.
+  SafetyFilter h;
+  EXPECT_EQ(h.filter(view, &grid, at(0, -1.0, 0), {0.0, M_PI / 2}, 0.005).yaw_rate, M_PI / 2);
+}
+
+TEST(SafetyFilter, CloserThanTheClearanceItCreepsOnAfterEscapeTime) {
+  const LocalView view;
+  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  wallX(grid, 0.51, -1, 1);  // cells x 0.4..0.6: 0.1 m ahead of the body's front
+  SafetyFilter f;
+  Unicycle u;
+  const double dt = 0.005;
+  int moved_at = -1;
+  double closest = 1e9;
+  for (int i = 0; i < 2000; ++i) {  // 10 s of "drive on at 0.5 m/s"
+    const VelocityCommand c = f.filter(view, &grid, u.pose, {0.5, 0.0}, dt);
+    if (moved_at < 0 && c.forward != 0.0) moved_at = i;
+    u.step(c, dt);
+    closest = std::min(closest, 0.4 - (u.pose.position.x() + 0.3));
+  }
+  // Refused at first (0.1 m is the clearance), then the slowest creep that keeps escape_min.
+  EXPECT_NEAR(moved_at * dt, SafetyParams{}.escape_s, 0.02);
+  EXPECT_GE(f.stats().escapes, 1);
+  EXPECT_GE(closest, SafetyParams{}.escape_min - 0.005);
+  EXPECT_LT(closest, 0.09);
+}
+
+TEST(SafetyFilter, BoxedInItStaysStopped) {
+  const LocalView view;
+  ObstacleGridParams gp;
+  gp.cell = 0.1;
+  ObstacleGrid grid(gp, bounds());
+  // A 0.54 m body, cells 0.03 m from it on all four sides (and the corners): no
+  // motion keeps escape_min, so nothing goes, not even after escape_s.
+  for (double t = -0.35; t <= 0.36; t += 0.1) {
+    pole(grid, 0.35, t);
+    pole(grid, -0.35, t);
+    pole(grid, t, 0.35);
+    pole(grid, t, -0.35);
+  }
+  SafetyFilter f(SafetyParams{}, SafetyBody{0.54, 0.54, 2.5, 2.0});
+  ASSERT_NEAR(f.clearanceAt(view, &grid, at(0, 0, 0), 2.0), 0.03, 1e-9);
+  for (int i = 0; i < 1000; ++i) {
+    const VelocityCommand c = f.filter(view, &grid, at(0, 0, 0), {0.5, 0.5}, 0.005);
+    ASSERT_EQ(c.forward, 0.0) << i;
+    ASSERT_EQ(c.yaw_rate, 0.0) << i;
+  }
+  EXPECT_EQ(f.stats().escapes, 0);
+}
+
+TEST(SafetyFilter, DisabledPassesEverything) {
+  const LocalView view;
+  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  wallX(grid, 0.5, -1, 1);
+  SafetyParams p;
+  p.enabled = false;
+  SafetyFilter f(p);
+  EXPECT_EQ(f.filter(view, &grid, at(0, 0, 0), {2.0, 0.0}, 0.005).forward, 2.0);
+}
+
+TEST(SafetyFilter, ClearanceIsTheGapToTheCellSquare) {
+  const LocalView view;
+  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  pole(grid, 1.05, 0.05);  // cell x 1.0..1.2, y 0..0.2; its centre 0.75 m ahead of the body's front
+  SafetyFilter f;
+  // Gap from the body front (x = 0.3) to the cell centre (1.1) less half a cell (0.1).
+  EXPECT_NEAR(f.clearanceAt(view, &grid, at(0, 0.1, 0), 3.0), 0.7, 1e-9);
+  // Rotated by 90 deg the body's side (0.3) faces the same way: same gap.
+  EXPECT_NEAR(f.clearanceAt(view, &grid, at(0, 0.1, M_PI / 2), 3.0), 0.7, 1e-9);
+}
+
+}  // namespace
+}  // namespace explore
