@@ -295,8 +295,6 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
     st.snapshot += secondsSince(t0);
   };
 
-  const long known_every = std::max(1L, std::lround(10.0 * config.lidar.rate_hz));
-  double known_m3 = 0;
 
   Scan scan;
   bool have_scan = false;
@@ -341,9 +339,8 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
         const double coverage =
             sum.ground_truth_volume_m3 > 0 ? explored_in_bounds.volume() / sum.ground_truth_volume_m3 : 0;
         const Pose pose = vehicle.pose();
-        // Known volume walks every leaf of the tree (100 ms on a large forest map): it is
-        // refreshed every 10 s of sim time, the rows in between repeat the last value.
-        if (sum.scans % known_every == 0) known_m3 = map.knownVolume();
+        // Kept incrementally by the map's insertion: per scan, no walk over the tree.
+        const double known_m3 = map.knownVolume();
         metrics_csv.row(num(t, 3) + "," + num(ev, 3) + "," + num(known_m3, 3) + "," +
                         num(coverage, 5) + "," +
                         num(travel.distance(), 3) + "," + num(pending_runtime_ms, 3));
