@@ -119,6 +119,14 @@ void tracePackets(RTCScene scene, OriginFn origin, const Eigen::Vector3f* dirs, 
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // LiDAR rays of a packet are neighbours
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[kPacket];
+  // Embree writes only tfar and the hit: the other ray fields are set once.
+  for (int k = 0; k < kPacket; ++k) {
+    rh.ray.tnear[k] = tnear;
+    rh.ray.time[k] = 0.0f;
+    rh.ray.mask[k] = 0xFFFFFFFFu;
+    rh.ray.id[k] = static_cast<unsigned>(k);
+    rh.ray.flags[k] = 0;
+  }
   for (int base = 0; base < n; base += kPacket) {
     const int m = std::min(kPacket, n - base);
     for (int k = 0; k < kPacket; ++k) {
@@ -132,12 +140,7 @@ void tracePackets(RTCScene scene, OriginFn origin, const Eigen::Vector3f* dirs, 
       rh.ray.dir_x[k] = d.x();
       rh.ray.dir_y[k] = d.y();
       rh.ray.dir_z[k] = d.z();
-      rh.ray.tnear[k] = tnear;
       rh.ray.tfar[k] = tfar;
-      rh.ray.time[k] = 0.0f;
-      rh.ray.mask[k] = 0xFFFFFFFFu;
-      rh.ray.id[k] = static_cast<unsigned>(k);
-      rh.ray.flags[k] = 0;
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
