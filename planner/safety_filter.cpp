@@ -36,12 +36,15 @@ void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const
 }
 
 double SafetyFilter::distance(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double yaw) const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const Eigen::Vector2d d = cell.head<2>() - p;
-  const double lx = c * d.x() + s * d.y(), ly = -s * d.x() + c * d.y();
+  return gap(cell, p, std::cos(yaw), std::sin(yaw));
+}
+
+double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {
+  const double dx = cell.x() - p.x(), dy = cell.y() - p.y();
+  const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
   const double ex = std::max(std::abs(lx) - 0.5 * body_.length, 0.0);
   const double ey = std::max(std::abs(ly) - 0.5 * body_.width, 0.0);
-  return std::max(0.0, std::hypot(ex, ey) - cell.z());
+  return std::max(0.0, std::sqrt(ex * ex + ey * ey) - cell.z());
 }
 
 double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius) {
@@ -51,7 +54,7 @@ double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid
   return best;
 }
 
-double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const VelocityCommand& c) const {
+double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const VelocityCommand& c, double floor) const {
   const double a = std::max(body_.max_accel, 1e-3), h = std::max(p_.step_s, 1e-3);
   Eigen::Vector2d p = p0;
   double yaw = yaw0, v = speed_, best = kInf;
@@ -65,7 +68,9 @@ double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const Veloc
     p += 0.5 * (v + v1) * h * Eigen::Vector2d(std::cos(mid), std::sin(mid));
     yaw += w * h;
     v = v1;
-    for (const auto& cell : cells_) best = std::min(best, distance(cell, p, yaw));
+    const double cy = std::cos(yaw), sy = std::sin(yaw);
+    for (const auto& cell : cells_) best = std::min(best, gap(cell, p, cy, sy));
+    if (best < floor) break;  // below what any use of the margin needs
   }
   return best;
 }
@@ -100,7 +105,7 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       out = VelocityCommand{};
       forced_stop = true;
       for (const VelocityCommand& c : options) {
-        margin.push_back(rollout(p, robot.yaw, c));
+        margin.push_back(rollout(p, robot.yaw, c, std::min(need, p_.escape_min)));
         if (margin.back() >= need) {
           out = c;
           forced_stop = false;

@@ -81,10 +81,12 @@ class SafetyFilter {
   double modelSpeed() const { return speed_; }
 
  private:
-  // The minimum over the roll-out of the distance to the gathered cells.
-  double rollout(const Eigen::Vector2d& p, double yaw, const VelocityCommand& c) const;
+  // The minimum over the roll-out of the distance to the gathered cells; it stops
+  // early (returning a value below `floor`) once the minimum falls below floor.
+  double rollout(const Eigen::Vector2d& p, double yaw, const VelocityCommand& c, double floor) const;
   // Gap between the square cell (x, y, half size) and the body at p, yaw.
   double distance(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double yaw) const;
+  double gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
 
   SafetyParams p_;
   SafetyBody body_;

@@ -23,8 +23,12 @@ void ExploredVolume::addScan(const Scan& scan) {
 void ExploredVolume::addPoint(const Eigen::Vector3f& p) {
   if (!p.allFinite()) return;
   const double inv = 1.0 / voxel_;
-  keys_.insert(packVoxel(std::int64_t(std::floor(p.x() * inv)), std::int64_t(std::floor(p.y() * inv)),
-                         std::int64_t(std::floor(p.z() * inv))));
+  const std::uint64_t key = packVoxel(std::int64_t(std::floor(p.x() * inv)), std::int64_t(std::floor(p.y() * inv)),
+                                     std::int64_t(std::floor(p.z() * inv)));
+  std::uint64_t& slot = recent_[(key * 0x9E3779B97F4A7C15ull) >> 52];  // top 12 bits: 4096 slots
+  if (slot == key) return;
+  keys_.insert(key);
+  slot = key;
 }
 
 double ExploredVolume::volume() const { return voxel_ * voxel_ * voxel_ * double(keys_.size()); }

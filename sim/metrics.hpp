@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 #include <unordered_set>
+#include <vector>
 
 namespace explore {
 
@@ -21,6 +22,9 @@ class ExploredVolume {
  private:
   double voxel_;
   std::unordered_set<std::uint64_t> keys_;
+  // Keys known to be in keys_, direct-mapped: neighbouring hits of a scan mostly
+  // fall into voxels already counted, and this skips their hash-set lookups.
+  std::vector<std::uint64_t> recent_ = std::vector<std::uint64_t>(4096, ~std::uint64_t{0});
 };
 
 // 3D path length, accumulated in steps of at least `step` metres (CMU: 0.2 m).
