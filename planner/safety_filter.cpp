@@ -101,6 +101,10 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
         options.push_back({0.125 * desired.forward, desired.yaw_rate});
         if (std::abs(desired.yaw_rate) > 1e-6) options.push_back({0.0, desired.yaw_rate});
       }
+      // Turning in place the other way round: where one corner would swing into a
+      // wall, the other direction often clears it (the follower then keeps turning
+      // that way once the heading error passes 180 deg).
+      if (std::abs(desired.yaw_rate) > 1e-6) options.push_back({0.0, -desired.yaw_rate});
       std::vector<double> margin;
       out = VelocityCommand{};
       forced_stop = true;

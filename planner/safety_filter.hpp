@@ -4,8 +4,8 @@
 // rolled out (held for hold_s, then braking at the vehicle's deceleration) and
 // refused when the body would come closer than `clearance` to an obstacle: a cell
 // of the fine ObstacleGrid (raw LiDAR points), or an obstacle column of the 2.5D
-// view. Slower arcs (1/2, 1/4, 1/8 of the speed), turning in place and stopping are
-// tried instead, in that order.
+// view. Slower arcs (1/2, 1/4, 1/8 of the speed), turning in place (either way
+// round) and stopping are tried instead, in that order.
 //
 // Why: the roadmap edges are checked with a circular footprint, but the follower
 // strays from them (arcs while it turns, corners), edges are checked once and

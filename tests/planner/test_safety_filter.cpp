@@ -1,5 +1,5 @@
 // Safety layer: driving at a wall stops short of it, free space passes untouched,
-// turning in place next to a pole is refused, backing away is allowed, and a robot
+// turning in place next to a pole goes the other way round or waits, backing away is allowed, and a robot
 // boxed in escapes after escape_s; the rollout checked against a finely stepped one.
 #include "planner/safety_filter.hpp"
 
@@ -80,7 +80,14 @@ TEST(SafetyFilter, TurningInPlaceNextToAPoleIsRefusedBackingAwayIsNot) {
   pole(grid, 0.1, 0.52);  // cell y 0.4..0.6, edge at y = 0.4
   SafetyFilter f;
   const VelocityCommand turn = f.filter(view, &grid, at(0, 0, 0), {0.0, M_PI / 2}, 0.005);
-  EXPECT_EQ(turn.yaw_rate, 0.0);
+  // Counter-clockwise the front-left corner swings into it; clockwise it swings away.
+  EXPECT_EQ(turn.yaw_rate, -M_PI / 2);
+  EXPECT_EQ(turn.forward, 0.0);
+  // With a second pole behind on the left, neither way is free: it waits.
+  pole(grid, -0.3, 0.52);
+  SafetyFilter f2;
+  const VelocityCommand wait = f2.filter(view, &grid, at(0, 0, 0), {0.0, M_PI / 2}, 0.005);
+  EXPECT_EQ(wait.yaw_rate, 0.0);
   SafetyFilter g;
   const VelocityCommand back = g.filter(view, &grid, at(0, 0, 0), {-0.3, 0.0}, 0.005);
   EXPECT_EQ(back.forward, -0.3);

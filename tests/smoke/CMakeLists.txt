@@ -3,18 +3,18 @@
 # plus the CLI's error handling (smoke_cli.cmake).
 #
 # Explored-volume floors: about 70% of what the runs reached when they were set
-# (seed 1, 120 s; measured values in the comments, with terrain.footprint_radius
-# 0.65 and the view clipped to the world bounds), so that a regression in
+# (seed 1, 120 s; measured values in the comments, with the safety layer and
+# its obstacle grid; seeds 2 and 3 reached 0.76-1.6 of these), so that a regression in
 # sensing, mapping, detection or planning fails the test. The runs are
 # deterministic: a run that collides fails every time until the vehicle,
 # terrain check or follower is fixed.
 set(SMOKE_DURATION 120)
-set(SMOKE_MIN_corridor_ada 1696)  # measured: 2423 m^3
-set(SMOKE_MIN_corridor_dsvp 2700)  # measured: 3858 m^3
-set(SMOKE_MIN_forest_ada 7877)  # measured: 11253 m^3
-set(SMOKE_MIN_forest_dsvp 7650)  # measured: 10929 m^3
-set(SMOKE_MIN_garage_ada 5284)  # measured: 7549 m^3
-set(SMOKE_MIN_garage_dsvp 4888)  # measured: 6984 m^3
+set(SMOKE_MIN_corridor_ada 1588)  # measured: 2270 m^3
+set(SMOKE_MIN_corridor_dsvp 1073)  # measured: 1534 m^3
+set(SMOKE_MIN_forest_ada 7550)  # measured: 10786 m^3
+set(SMOKE_MIN_forest_dsvp 7472)  # measured: 10676 m^3
+set(SMOKE_MIN_garage_ada 5688)  # measured: 8127 m^3
+set(SMOKE_MIN_garage_dsvp 6492)  # measured: 9275 m^3
 
 foreach(world corridor forest garage)
   foreach(detector ada dsvp)
