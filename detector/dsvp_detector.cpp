@@ -73,8 +73,9 @@ class DsvpDetector final : public FrontierDetector {
           if (!box.contains(c)) continue;
           const auto p = in.view.nodeAt(c.x(), c.y());
           if (!p || (*p - f).squaredNorm() > r * r) continue;
-          if (in.map.state(*p) != CellState::Free) continue;
-          if (!in.map.lineOfSight(*p, f)) continue;
+          // Same answers as in.map.state / lineOfSight, from the window's voxel cache.
+          if (core_.gainEvaluator().state(in.map, *p) != CellState::Free) continue;
+          if (!core_.gainEvaluator().lineOfSight(in.map, *p, f)) continue;
           return c;
         }
       }

@@ -206,6 +206,35 @@ struct GainEvaluator::Cache {
     }
   }
 
+  // State of the voxel with octree key k from the dense grid (its chunk filled on
+  // demand); -1 when k lies outside the prepared box.
+  int denseState(const octomap::OcTreeKey& k) {
+    const int x = int(k[0]) - kmin[0], y = int(k[1]) - kmin[1], z = int(k[2]) - kmin[2];
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return -1;
+    const int cx = x / CX, cy = y / CY, cz = z / CZ;
+    std::uint8_t& f = filled[static_cast<std::size_t>((cz * ncy + cy) * ncx + cx)];
+    if (!f) {
+      f = 1;
+      ++chunks_filled;
+      fillBox({cx * CX, cy * CY, cz * CZ},
+              {std::min(nx, (cx + 1) * CX) - 1, std::min(ny, (cy + 1) * CY) - 1, std::min(nz, (cz + 1) * CZ) - 1});
+    }
+    return cells[static_cast<std::size_t>((z * ny + y) * nx + x)];
+  }
+
+  // The state as OccupancyMap::state reads it (search + isNodeOccupied), from the
+  // grid when the key is inside the box.
+  std::uint8_t stateOf(const octomap::OcTree& t, const octomap::OcTreeKey& k) {
+    if (tree == &t) {
+      const int s = denseState(k);
+      if (s >= 0) return static_cast<std::uint8_t>(s);
+    }
+    const octomap::OcTreeNode* n = t.search(k);
+    return n == nullptr ? kUnknown : (t.isNodeOccupied(n) ? kOccupied : kFree);
+  }
+
+  octomap::KeyRay los_ray;  // scratch for lineOfSight (a KeyRay allocates 100k keys)
+
   // Ensures the neighbourhood of local voxel l is filled; false if it leaves the box.
   bool ensure(const Eigen::Vector3i& l) {
     if (l.x() - reach_xy < 0 || l.y() - reach_xy < 0 || l.z() - reach_z < 0 || l.x() + reach_xy >= nx ||
@@ -348,6 +377,29 @@ double GainEvaluator::gain(const OccupancyMap& map, const Eigen::Vector3d& node)
   if (static_cast<double>(n) < params_.min_effective_gain) return 0.0;
   const double res = map.tree().getResolution();
   return static_cast<double>(n) * res * res * res;
+}
+
+CellState GainEvaluator::state(const OccupancyMap& map, const Eigen::Vector3d& p) const {
+  const octomap::OcTree& tree = map.tree();
+  octomap::OcTreeKey k;
+  // As OcTree::search(double x, double y, double z): the key from the double coordinates.
+  if (!tree.coordToKeyChecked(p.x(), p.y(), p.z(), k)) return CellState::Unknown;
+  const std::uint8_t s = cache_->stateOf(tree, k);
+  return s == kUnknown ? CellState::Unknown : (s == kOccupied ? CellState::Occupied : CellState::Free);
+}
+
+bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  // The keys of OccupancyMap::lineOfSight (octomap's computeRayKeys on the float
+  // points, then the end voxel); only the state lookups differ.
+  Cache& c = *cache_;
+  const octomap::OcTree& tree = map.tree();
+  const octomap::point3d pa(float(a.x()), float(a.y()), float(a.z()));
+  const octomap::point3d pb(float(b.x()), float(b.y()), float(b.z()));
+  octomap::OcTreeKey kb;
+  if (!tree.coordToKeyChecked(pb, kb) || !tree.computeRayKeys(pa, pb, c.los_ray)) return false;
+  for (const auto& k : c.los_ray)
+    if (c.stateOf(tree, k) == kOccupied) return false;
+  return c.stateOf(tree, kb) != kOccupied;
 }
 
 long GainEvaluator::chunksFilled() const { return cache_->chunks_filled; }

@@ -69,6 +69,12 @@ class GainEvaluator {
   // Gain in m^3 (0 below the minimum effective gain).
   double gain(const OccupancyMap& map, const Eigen::Vector3d& node) const;
 
+  // OccupancyMap::state and ::lineOfSight, with the same result, read from the
+  // prepared cache where it covers the voxels (the map must not have changed
+  // since prepare()), else from the octree.
+  CellState state(const OccupancyMap& map, const Eigen::Vector3d& p) const;
+  bool lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
   // Per-window preparation: cache the map inside [box_min, box_max] (grown by the
   // gain's reach). Call again whenever the map changed; until then results for
   // that map come from the cache.

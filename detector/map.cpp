@@ -405,7 +405,8 @@ CellState OccupancyMap::state(const Eigen::Vector3d& p) const {
 
 bool OccupancyMap::lineOfSight(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   // Checks every voxel the segment passes through, both end voxels included.
-  octomap::KeyRay ray;
+  // A KeyRay allocates room for 100k keys: reuse one per thread (const stays thread safe).
+  thread_local octomap::KeyRay ray;
   const octomap::point3d pa(float(a.x()), float(a.y()), float(a.z()));
   const octomap::point3d pb(float(b.x()), float(b.y()), float(b.z()));
   octomap::OcTreeKey kb;

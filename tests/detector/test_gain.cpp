@@ -222,3 +222,44 @@ TEST(GainEvaluator, RePrepareSeesMapChanges) {
 
 }  // namespace
 }  // namespace explore
+
+namespace explore {
+namespace {
+
+// The cached state / line of sight (DSVP's biased sampling) against OccupancyMap's.
+TEST(GainEvaluator, StateAndLineOfSightEqualTheMap) {
+  std::mt19937 rng(5);
+  int blocked = 0, clear = 0, states[3] = {0, 0, 0};
+  for (int m = 0; m < 3; ++m) {
+    OccupancyMap map(mapParams(m == 1 ? 0.35 : 0.3));
+    randomMap(map, rng, 0.01 + 0.01 * m, 0.5);
+    GainEvaluator fast(params());
+    // Box over part of the map: segments run inside, across and outside it.
+    fast.prepare(map, {-3, -3, 0}, {2, 2, 1.5});
+    std::uniform_real_distribution<double> ux(-7, 7), uz(-0.8, 2.6);
+    for (int i = 0; i < 400; ++i) {
+      const Eigen::Vector3d a(ux(rng), ux(rng), uz(rng));
+      Eigen::Vector3d b(ux(rng), ux(rng), uz(rng));
+      if (i % 2) b = a + 0.5 * (b - a);  // shorter segments too
+      const CellState s = map.state(a);
+      ASSERT_EQ(fast.state(map, a), s) << a.transpose();
+      ++states[int(s)];
+      const bool los = map.lineOfSight(a, b);
+      ASSERT_EQ(fast.lineOfSight(map, a, b), los) << a.transpose() << " -> " << b.transpose();
+      (los ? clear : blocked) += 1;
+    }
+    // Without a prepared box: the octree path.
+    GainEvaluator plain(params());
+    const Eigen::Vector3d a(0.5, 0.5, 0.9), b(-4, 3, 1.2);
+    EXPECT_EQ(plain.lineOfSight(map, a, b), map.lineOfSight(a, b));
+    EXPECT_EQ(plain.state(map, a), map.state(a));
+  }
+  EXPECT_GT(blocked, 100);
+  EXPECT_GT(clear, 100);
+  EXPECT_GT(states[0], 50);
+  EXPECT_GT(states[1], 50);
+  EXPECT_GT(states[2], 5);
+}
+
+}  // namespace
+}  // namespace explore
