@@ -13,7 +13,7 @@
 
 namespace explore {
 
-// Tree of (x, y, z) nodes, z = surface + sensor height; nearest via KdTree3.
+// Tree of (x, y, z) nodes, z = surface + sensor height; nearest via NearestGrid3.
 class RrtTree {
  public:
   void clear();
@@ -30,7 +30,7 @@ class RrtTree {
  private:
   std::vector<Eigen::Vector3d> nodes_;
   std::vector<int> parents_;
-  KdTree3 kd_;
+  NearestGrid3 kd_;
 };
 
 // DSVP's steer: move in x,y from `from` towards `sample`; nullopt when the sample

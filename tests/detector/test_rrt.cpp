@@ -47,6 +47,39 @@ TEST(KdTree3, NearestEqualsLinearScanWhileGrowing) {
   }
 }
 
+TEST(NearestGrid3, NearestEqualsLinearScanWhileGrowing) {
+  std::mt19937_64 rng(12);
+  for (double cell : {0.5, 2.0, 7.0}) {
+    NearestGrid3 grid(cell, 4.0);  // small margin: points and queries leave the grid often
+    for (int round = 0; round < 3; ++round) {  // clear() and refill elsewhere, as windows do
+      const double c = 40.0 * round;
+      std::uniform_real_distribution<double> u(c - 15, c + 15), uq(c - 40, c + 40), uz(-1, 1);
+      std::vector<Eigen::Vector3d> pts;
+      grid.clear();
+      EXPECT_EQ(grid.nearest({0, 0, 0}), -1);
+      for (int i = 0; i < 400; ++i) {
+        Eigen::Vector3d p(u(rng), u(rng), uz(rng));
+        if (i % 50 == 49) p = pts[std::size_t(i / 2)];  // duplicates: ties go to the smaller index
+        if (i % 97 == 0) p.x() += 30.0;                  // far points grow the grid
+        EXPECT_EQ(grid.add(p), i);
+        pts.push_back(p);
+        for (int k = 0; k < 5; ++k) {
+          Eigen::Vector3d q(uq(rng), uq(rng), 3 * uz(rng));
+          if (k == 0) q = p + Eigen::Vector3d(0.01, -0.02, 0.0);  // next to a point
+          double d2 = 0;
+          const int got = grid.nearest(q, &d2);
+          const int want = linearNearest(pts, q);
+          ASSERT_EQ(got, want) << "cell " << cell << " after " << i + 1 << " points";
+          ASSERT_EQ(d2, (pts[std::size_t(want)] - q).squaredNorm());
+        }
+      }
+      EXPECT_EQ(grid.size(), 400u);
+      // Every duplicate resolves to its first copy.
+      for (int i = 49; i < 400; i += 50) EXPECT_EQ(grid.nearest(pts[std::size_t(i)]), linearNearest(pts, pts[std::size_t(i)]));
+    }
+  }
+}
+
 TEST(Steer, MinAndMaxExtension) {
   RrtParams p;
   p.steer_min = 0.6;
