@@ -8,6 +8,7 @@
 #include "detector/local_view.hpp"
 #include "detector/window_geometry.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -16,6 +17,8 @@ namespace explore {
 // Tree of (x, y, z) nodes, z = surface + sensor height; nearest via NearestGrid3.
 class RrtTree {
  public:
+  // grid_cell: bucket side of the nearest-neighbour grid (speed only, never the result).
+  explicit RrtTree(double grid_cell = 2.0) : kd_(grid_cell) {}
   void clear();
   int add(const Eigen::Vector3d& p, int parent);
   // Nearest node (3D Euclidean), -1 when empty.
@@ -56,7 +59,10 @@ ExtendResult extend(RrtTree& tree, const LocalView& view, const Eigen::Vector2d&
 // the result. A detector calls begin(), then grow() per sample, then finish().
 class RrtWindow {
  public:
-  RrtWindow(const RrtParams& rrt, const GainParams& gain) : rrt_(rrt), gain_(gain) {}
+  // The nearest grid's cell follows the node spacing (steer_max): measured best at
+  // about 1.5x (bench_detector BM_NearestGrid).
+  RrtWindow(const RrtParams& rrt, const GainParams& gain)
+      : rrt_(rrt), gain_(gain), tree_(std::max(0.5, 1.5 * rrt.steer_max)) {}
 
   // Starts a window: the robot's node becomes the root (index 0); nodes of the
   // previous window inside `window` (and the z band) are kept in their old order,

@@ -19,6 +19,7 @@
 // with free air above), as a robot that knows it stands on the floor.
 #include "detector/ada_detector.hpp"
 #include "detector/dsvp_detector.hpp"
+#include "detector/kdtree.hpp"
 #include "sim/config.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
@@ -33,6 +34,7 @@
 #include <ctime>
 #include <map>
 #include <memory>
+#include <random>
 
 namespace explore {
 namespace {
@@ -280,7 +282,40 @@ void BM_GainReference(benchmark::State& state, const std::string& world) {
   state.counters["nodes"] = double(fs.nodes.size());
 }
 
+// Nearest-node queries of the RRT core: the nodes of one window, samples uniform in
+// DSVP's box around the root (its 75% uniform draws, most of the queries): the x,y
+// bucket grid against the nanoflann kd-tree.
+template <class Make>
+void BM_Nearest(benchmark::State& state, const std::string& world, Make make) {
+  auto index = make();
+  const FinalState& fs = finalState(world);
+  const double h = recording(world).config.dsvp.half_extent;
+  for (const auto& n : fs.nodes) index.add(n);
+  std::mt19937_64 rng(kSeed);
+  const Eigen::Vector3d& root = fs.nodes.front();
+  std::uniform_real_distribution<double> ux(root.x() - h, root.x() + h), uy(root.y() - h, root.y() + h);
+  std::vector<Eigen::Vector3d> q(4096);
+  for (auto& v : q) v = Eigen::Vector3d(ux(rng), uy(rng), fs.root_z);
+  long sum = 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    sum += index.nearest(q[i]);
+    i = (i + 1) & 4095;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.counters["nodes"] = double(fs.nodes.size());
+}
+
 void registerAll() {
+  for (const char* world : {"corridor", "forest", "garage"}) {
+    for (double cell : {1.0, 1.2, 2.0})
+      benchmark::RegisterBenchmark((std::string("BM_NearestGrid/") + world + "/cell:" + std::to_string(cell).substr(0, 4)).c_str(),
+                                   [world = std::string(world), cell](benchmark::State& s) {
+                                     BM_Nearest(s, world, [cell] { return NearestGrid3(cell); });
+                                   });
+    benchmark::RegisterBenchmark((std::string("BM_NearestKdTree/") + world).c_str(),
+                                 [world = std::string(world)](benchmark::State& s) { BM_Nearest(s, world, [] { return KdTree3(); }); });
+  }
   for (const char* world : {"corridor", "forest", "garage"}) {
     benchmark::RegisterBenchmark((std::string("BM_GainFast/") + world).c_str(),
                                  [world = std::string(world)](benchmark::State& s) { BM_GainFast(s, world); })
