@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 namespace explore {
 
@@ -233,8 +234,6 @@ struct GainEvaluator::Cache {
     return n == nullptr ? kUnknown : (t.isNodeOccupied(n) ? kOccupied : kFree);
   }
 
-  octomap::KeyRay los_ray;  // scratch for lineOfSight (a KeyRay allocates 100k keys)
-
   // Ensures the neighbourhood of local voxel l is filled; false if it leaves the box.
   bool ensure(const Eigen::Vector3i& l) {
     if (l.x() - reach_xy < 0 || l.y() - reach_xy < 0 || l.z() - reach_z < 0 || l.x() + reach_xy >= nx ||
@@ -389,17 +388,61 @@ CellState GainEvaluator::state(const OccupancyMap& map, const Eigen::Vector3d& p
 }
 
 bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  // The keys of OccupancyMap::lineOfSight (octomap's computeRayKeys on the float
-  // points, then the end voxel); only the state lookups differ.
+  // The voxels of OccupancyMap::lineOfSight: octomap's computeRayKeys on the float
+  // points (its DDA copied below with the same float / double arithmetic, so the same
+  // keys), then the end voxel. Each is looked up as it is reached and the walk stops
+  // at the first occupied one: the same answer without building the key list.
   Cache& c = *cache_;
   const octomap::OcTree& tree = map.tree();
-  const octomap::point3d pa(float(a.x()), float(a.y()), float(a.z()));
-  const octomap::point3d pb(float(b.x()), float(b.y()), float(b.z()));
-  octomap::OcTreeKey kb;
-  if (!tree.coordToKeyChecked(pb, kb) || !tree.computeRayKeys(pa, pb, c.los_ray)) return false;
-  for (const auto& k : c.los_ray)
-    if (c.stateOf(tree, k) == kOccupied) return false;
-  return c.stateOf(tree, kb) != kOccupied;
+  const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
+  const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
+  const auto occupied = [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) == kOccupied; };
+  if (occupied(key_end)) return false;
+  if (key_origin == key_end) return true;  // computeRayKeys: empty ray
+  if (occupied(key_origin)) return false;
+
+  // OcTreeBaseImpl::computeRayKeys (octomap 1.9.7), initialisation.
+  const double resolution = tree.getResolution();
+  octomap::point3d direction = (end - origin);
+  const float length = (float)direction.norm();
+  direction /= length;
+  int step[3];
+  double tMax[3];
+  double tDelta[3];
+  octomap::OcTreeKey current_key = key_origin;
+  for (unsigned int i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0)
+      step[i] = 1;
+    else if (direction(i) < 0.0)
+      step[i] = -1;
+    else
+      step[i] = 0;
+    if (step[i] != 0) {
+      double voxelBorder = tree.keyToCoord(current_key[i]);
+      voxelBorder += (float)(step[i] * resolution * 0.5);
+      tMax[i] = (voxelBorder - origin(i)) / direction(i);
+      tDelta[i] = resolution / std::fabs(direction(i));
+    } else {
+      tMax[i] = std::numeric_limits<double>::max();
+      tDelta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  // Incremental phase: every key computeRayKeys would add, checked on the way.
+  while (true) {
+    unsigned int dim;
+    if (tMax[0] < tMax[1])
+      dim = tMax[0] < tMax[2] ? 0 : 2;
+    else
+      dim = tMax[1] < tMax[2] ? 1 : 2;
+    current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + step[dim]);
+    tMax[dim] += tDelta[dim];
+    if (current_key == key_end) return true;
+    const double dist_from_origin = std::min(std::min(tMax[0], tMax[1]), tMax[2]);
+    if (dist_from_origin > length) return true;
+    if (occupied(current_key)) return false;
+  }
 }
 
 long GainEvaluator::chunksFilled() const { return cache_->chunks_filled; }
