@@ -188,6 +188,11 @@ struct GainEvaluator::Cache {
       if (corner[a] > ghi[a] || corner[a] + size - 1 < glo[a]) return;
     if (!tree->nodeHasChildren(n)) {
       const std::uint8_t v = tree->isNodeOccupied(n) ? kOccupied : kFree;
+      if (size == 1) {  // a finest leaf (most of them): one cell, inside the box (tested above)
+        cells[static_cast<std::size_t>(((corner[2] - kmin[2]) * ny + corner[1] - kmin[1]) * nx + corner[0] -
+                                       kmin[0])] = v;
+        return;
+      }
       const int ax = std::max(glo[0], corner[0]) - kmin[0], bx = std::min(ghi[0], corner[0] + size - 1) - kmin[0];
       const int ay = std::max(glo[1], corner[1]) - kmin[1], by = std::min(ghi[1], corner[1] + size - 1) - kmin[1];
       const int az = std::max(glo[2], corner[2]) - kmin[2], bz = std::min(ghi[2], corner[2] + size - 1) - kmin[2];
@@ -199,12 +204,24 @@ struct GainEvaluator::Cache {
       return;
     }
     const int half = size / 2;
+    // Children overlapping the box, prefetched before the descent (the cost is the
+    // cache miss on each node).
+    const octomap::OcTreeNode* child[8];
+    std::array<int, 3> cc[8];
+    int k = 0;
     for (unsigned i = 0; i < 8; ++i) {
       if (!tree->nodeChildExists(n, i)) continue;  // unknown: cells stay kUnknown
       const std::array<int, 3> c = {corner[0] + int(i & 1u) * half, corner[1] + int((i >> 1) & 1u) * half,
                                     corner[2] + int((i >> 2) & 1u) * half};
-      fillRec(tree->getNodeChild(n, i), c, half, glo, ghi);
+      bool overlaps = true;
+      for (int a = 0; a < 3; ++a)
+        if (c[a] > ghi[a] || c[a] + half - 1 < glo[a]) overlaps = false;
+      if (!overlaps) continue;
+      child[k] = tree->getNodeChild(n, i);
+      __builtin_prefetch(child[k]);
+      cc[k++] = c;
     }
+    for (int j = 0; j < k; ++j) fillRec(child[j], cc[j], half, glo, ghi);
   }
 
   // State of the voxel with octree key k from the dense grid (its chunk filled on
