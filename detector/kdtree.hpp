@@ -99,6 +99,12 @@ class KdTree3 {
 };
 
 
+// floor(v) as a long without the libm call (the same value for |v| < 2^62).
+inline long floorToLong(double v) {
+  const long i = static_cast<long>(v);
+  return i - static_cast<long>(v < static_cast<double>(i));
+}
+
 class NearestGrid3 {
  public:
   // cell: bucket side in metres; margin: extent around the first point the grid starts with.
@@ -139,10 +145,11 @@ class NearestGrid3 {
       return best;
     }
     const double fxq = q.x() * inv_, fyq = q.y() * inv_;
-    const long qx = long(std::floor(fxq)) - ox_, qy = long(std::floor(fyq)) - oy_;
+    const long fqx = floorToLong(fxq), fqy = floorToLong(fyq);
+    const long qx = fqx - ox_, qy = fqy - oy_;
     // Distance from q to its own cell's borders, in cells (q may lie outside the grid:
     // then the cell is virtual, the bound stays valid).
-    const double mx = fxq - std::floor(fxq), my = fyq - std::floor(fyq);
+    const double mx = fxq - double(fqx), my = fyq - double(fqy);
     const double m = std::min(std::min(mx, 1.0 - mx), std::min(my, 1.0 - my));
     // Rings from the first that touches the occupied cells' bounding box to the last that does.
     const long r0 = std::max({0L, bx0_ - qx, qx - bx1_, by0_ - qy, qy - by1_});
@@ -174,7 +181,7 @@ class NearestGrid3 {
   }
 
  private:
-  long cellOf(double v) const { return long(std::floor(v * inv_)); }
+  long cellOf(double v) const { return floorToLong(v * inv_); }
   void resetBounds() {
     row_lo_.assign(static_cast<std::size_t>(gy_), std::numeric_limits<int>::max());
     row_hi_.assign(static_cast<std::size_t>(gy_), std::numeric_limits<int>::min());

@@ -59,10 +59,12 @@ Eigen::Vector2d LocalView::cellCentre(int ix, int iy) const {
 }
 
 bool LocalView::index(double x, double y, int& ix, int& iy) const {
-  // Same discretisation as octomap::OcTreeBaseImpl::coordToKey.
-  const double f = 1.0 / cell_;
-  const long kx = long(std::floor(f * x)) - kx0_;
-  const long ky = long(std::floor(f * y)) - ky0_;
+  // Same discretisation as octomap::OcTreeBaseImpl::coordToKey (floor without the libm
+  // call: the same value for |f x| < 2^62).
+  const double fx = inv_cell_ * x, fy = inv_cell_ * y;
+  long kx = long(fx), ky = long(fy);
+  kx -= long(fx < double(kx)) + kx0_;
+  ky -= long(fy < double(ky)) + ky0_;
   if (kx < 0 || ky < 0 || kx >= nx_ || ky >= ny_) return false;
   ix = int(kx);
   iy = int(ky);
@@ -73,7 +75,8 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
   const octomap::OcTree& tree = map.tree();
   area_ = area;
   cell_ = tree.getResolution();
-  const double f = 1.0 / cell_;
+  inv_cell_ = 1.0 / cell_;
+  const double f = inv_cell_;
   const TerrainParams& P = params_;
   kx0_ = long(std::floor(f * area.min.x()));
   ky0_ = long(std::floor(f * area.min.y()));

@@ -86,6 +86,7 @@ class LocalView {
   TerrainParams params_;
   Rect area_;
   double cell_ = 0.3;
+  double inv_cell_ = 1.0 / 0.3;
   int nx_ = 0, ny_ = 0;
   std::vector<SurfaceCell> cells_;
   long kx0_ = 0, ky0_ = 0;                      // grid index of cell (0,0), octree-aligned
