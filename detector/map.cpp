@@ -80,12 +80,26 @@ struct OccupancyMapScratchCell {
   std::uint32_t idx;
   std::uint64_t code;
 };
+
+// Append-only buffer written through a raw pointer: room for a whole ray is made
+// before it is walked, so the DDA loop has no capacity check (and no call).
+struct OccupancyMapCellBuffer {
+  std::vector<OccupancyMapScratchCell> v;
+  std::size_t n = 0;
+  void clear() { n = 0; }
+  void reserveFor(std::size_t k) {
+    if (v.size() < n + k) v.resize(std::max(2 * v.size(), n + k));
+  }
+  const OccupancyMapScratchCell* begin() const { return v.data(); }
+  const OccupancyMapScratchCell* end() const { return v.data() + n; }
+};
 }  // namespace
 
 struct OccupancyMap::Scratch {
   std::vector<std::uint8_t> grid;  // 0 untouched, 1 free, 2 occupied (dense cube)
   int n = 0;                       // cube side in voxels
-  std::vector<OccupancyMapScratchCell> free_cells, occ_cells;
+  OccupancyMapCellBuffer free_cells;
+  std::vector<OccupancyMapScratchCell> occ_cells;
   std::vector<std::uint64_t> items, tmp;  // Morton code, bit 63 = occupied
   octomap::KeyRay ray;
 };
@@ -125,17 +139,25 @@ octomap::OcTreeKey unmorton(std::uint64_t c) {
 // incrementally). Returns false if a key left the cube.
 bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::point3d& origin,
                   const octomap::OcTreeKey& key_origin, const octomap::point3d& end, const long base[3],
-                  long n, std::uint8_t* grid, std::vector<OccupancyMapScratchCell>& out) {
+                  long n, std::uint8_t* grid, OccupancyMapCellBuffer& buf) {
   octomap::OcTreeKey key_end;
   if (!t.coordToKeyChecked(end, key_end)) return true;
   if (key_origin == key_end) return true;
+  // A ray inside the cube moves at most n times along each axis.
+  buf.reserveFor(std::size_t(3 * n + 1));
+  OccupancyMapScratchCell* w = buf.v.data() + buf.n;
+  struct Commit {  // stores the write position back on every return
+    OccupancyMapCellBuffer& b;
+    OccupancyMapScratchCell*& w;
+    ~Commit() { b.n = std::size_t(w - b.v.data()); }
+  } commit{buf, w};
   const long stride[3] = {n * n, n, 1};
   long rel[3] = {long(key_origin[0]) - base[0], long(key_origin[1]) - base[1], long(key_origin[2]) - base[2]};
   long idx = rel[0] * stride[0] + rel[1] * stride[1] + rel[2];
   auto mark = [&](const octomap::OcTreeKey& k) {
     if (grid[idx] == 0) {
       grid[idx] = 1;
-      out.push_back({std::uint32_t(idx), morton(k)});
+      *w++ = {std::uint32_t(idx), morton(k)};
     }
   };
   mark(key_origin);
@@ -208,9 +230,8 @@ bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::po
     if (out_of_cube) return false;
     if (grid[idx] == 0) {
       grid[idx] = 1;
-      out.push_back({std::uint32_t(idx),
-                     morton(octomap::OcTreeKey(octomap::key_type(packed >> 32), octomap::key_type(packed >> 16),
-                                               octomap::key_type(packed)))});
+      *w++ = {std::uint32_t(idx), morton(octomap::OcTreeKey(octomap::key_type(packed >> 32),
+                                                           octomap::key_type(packed >> 16), octomap::key_type(packed)))};
     }
   }
   return true;
