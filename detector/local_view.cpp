@@ -90,6 +90,12 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
   for (int dy = -fr; dy <= fr; ++dy)
     for (int dx = -fr; dx <= fr; ++dx)
       if (std::hypot(dx * cell_, dy * cell_) <= P.footprint_radius + 1e-9) footprint_.emplace_back(dx, dy);
+  footprint_reach_ = 0;
+  footprint_lin_.clear();
+  for (const auto& [dx, dy] : footprint_) {
+    footprint_reach_ = std::max({footprint_reach_, std::abs(dx), std::abs(dy)});
+    footprint_lin_.push_back(dy * nx_ + dx);
+  }
   if (nx_ == 0 || ny_ == 0) return;
 
   // Column extent in z (voxel indices): surfaces with their top in
@@ -236,7 +242,25 @@ const SurfaceCell* LocalView::cell(double x, double y) const {
 bool LocalView::nodeValid(const Eigen::Vector3d& p) const {
   int ix, iy;
   if (!index(p.x(), p.y(), ix, iy)) return false;
+  return nodeValidAt(ix, iy);
+}
+
+bool LocalView::interior(int ix, int iy) const {
+  return ix >= footprint_reach_ && iy >= footprint_reach_ && ix < nx_ - footprint_reach_ &&
+         iy < ny_ - footprint_reach_;
+}
+
+bool LocalView::nodeValidAt(int ix, int iy) const {
   int good = 0;
+  if (interior(ix, iy)) {  // the whole footprint is inside: no bounds checks
+    const SurfaceCell* c0 = &cells_[std::size_t(iy) * nx_ + ix];
+    for (const int o : footprint_lin_) {
+      const SurfaceCell& c = c0[o];
+      if (c.obstacle || (c.known && !c.traversable)) return false;
+      good += c.known;
+    }
+    return good > 0;
+  }
   for (const auto& [dx, dy] : footprint_) {
     const int x = ix + dx, y = iy + dy;
     if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
@@ -250,15 +274,27 @@ bool LocalView::nodeValid(const Eigen::Vector3d& p) const {
 std::optional<double> LocalView::footprintSurface(double x, double y) const {
   int ix, iy;
   if (!index(x, y, ix, iy)) return std::nullopt;
+  return footprintSurfaceAt(ix, iy);
+}
+
+std::optional<double> LocalView::footprintSurfaceAt(int ix, int iy) const {
   const SurfaceCell& c0 = cells_[std::size_t(iy) * nx_ + ix];
   if (c0.known) return double(c0.z);
+  // Summed in footprint_ order on both paths (the same double result).
   double sum = 0;
   int n = 0;
-  for (const auto& [dx, dy] : footprint_) {
-    const int px = ix + dx, py = iy + dy;
-    if (px < 0 || py < 0 || px >= nx_ || py >= ny_) continue;
-    const SurfaceCell& c = cells_[std::size_t(py) * nx_ + px];
-    if (c.known && c.traversable) sum += c.z, ++n;
+  if (interior(ix, iy)) {
+    for (const int o : footprint_lin_) {
+      const SurfaceCell& c = (&c0)[o];
+      if (c.known && c.traversable) sum += c.z, ++n;
+    }
+  } else {
+    for (const auto& [dx, dy] : footprint_) {
+      const int px = ix + dx, py = iy + dy;
+      if (px < 0 || py < 0 || px >= nx_ || py >= ny_) continue;
+      const SurfaceCell& c = cells_[std::size_t(py) * nx_ + px];
+      if (c.known && c.traversable) sum += c.z, ++n;
+    }
   }
   if (n == 0) return std::nullopt;
   return sum / n;
@@ -272,8 +308,9 @@ bool LocalView::edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d&
   std::optional<double> prev, first, last;
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector2d q = a2 + (b2 - a2) * (double(i) / n);
-    if (!nodeValid(Eigen::Vector3d(q.x(), q.y(), 0.0))) return false;
-    const std::optional<double> z = footprintSurface(q.x(), q.y());
+    int ix, iy;  // one lookup for both checks (nodeValid and footprintSurface of q)
+    if (!index(q.x(), q.y(), ix, iy) || !nodeValidAt(ix, iy)) return false;
+    const std::optional<double> z = footprintSurfaceAt(ix, iy);
     if (z && prev && std::abs(*z - *prev) > step) return false;
     if (z) {
       prev = z;

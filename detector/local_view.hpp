@@ -91,6 +91,8 @@ class LocalView {
   std::vector<SurfaceCell> cells_;
   long kx0_ = 0, ky0_ = 0;                      // grid index of cell (0,0), octree-aligned
   std::vector<std::pair<int, int>> footprint_;  // cell offsets within footprint_radius
+  std::vector<int> footprint_lin_;              // the same as offsets into cells_
+  int footprint_reach_ = 0;                     // largest |dx|, |dy| of the footprint
   std::vector<std::uint8_t> column_;            // scratch: per-column voxel states
   std::vector<double> sat_;                     // scratch: summed-area tables for the slope fit
 
@@ -98,6 +100,11 @@ class LocalView {
   // Surface under the footprint at x,y: the cell's, else the mean of the known traversable
   // cells within the footprint.
   std::optional<double> footprintSurface(double x, double y) const;
+  // The same for cell (ix, iy) of the grid.
+  std::optional<double> footprintSurfaceAt(int ix, int iy) const;
+  bool nodeValidAt(int ix, int iy) const;
+  // The footprint around (ix, iy) lies inside the grid.
+  bool interior(int ix, int iy) const;
 };
 
 }  // namespace explore

@@ -291,6 +291,74 @@ TEST(LocalView, MatchesABruteForceOracleOnRandomMaps) {
   }
 }
 
+// nodeValid and nodeAt (interior fast path and border path) against a
+// direct evaluation of the footprint rule from the cells, at every cell and beyond.
+TEST(LocalView, FootprintQueriesMatchABruteForceOracle) {
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 3; ++trial) {
+    const double res = trial == 1 ? 0.35 : 0.3;
+    OccupancyMap m(params(res));
+    std::uniform_real_distribution<double> u(-5, 5), us(0.3, 2.0);
+    heightField(m, -6, 6, -6, 6, [&](double x, double y) { return 0.05 * x - 0.04 * y; });
+    for (int i = 0; i < 20; ++i) {
+      const double x = u(rng), y = u(rng), sx = us(rng), sy = us(rng);
+      fill(m, {x, y, -0.3}, {x + sx, y + sy, 0.4 + us(rng)}, i % 3 != 2);
+    }
+    TerrainParams tp;
+    tp.footprint_radius = trial == 2 ? 0.7 : 0.35;  // 5 and 21 cell footprints
+    LocalView v(tp);
+    v.build(m, rect(-4.6, -4.1, 4.4, 4.3), 0.0);
+    const int fr = int(std::ceil(tp.footprint_radius / res));
+    int valid = 0, invalid = 0, averaged = 0;
+    for (int iy = -1; iy <= v.ny(); ++iy)
+      for (int ix = -1; ix <= v.nx(); ++ix) {
+        const Eigen::Vector2d c = v.cellCentre(ix, iy);
+        bool ok = ix >= 0 && iy >= 0 && ix < v.nx() && iy < v.ny();
+        const bool inside = ok;
+        int good = 0, n = 0;
+        double sum = 0;
+        for (int dy = -fr; dy <= fr; ++dy)
+          for (int dx = -fr; dx <= fr; ++dx) {
+            if (std::hypot(dx * res, dy * res) > tp.footprint_radius + 1e-9) continue;
+            const int x = ix + dx, y = iy + dy;
+            if (x < 0 || y < 0 || x >= v.nx() || y >= v.ny()) {
+              ok = false;
+              continue;
+            }
+            const SurfaceCell& s = v.at(x, y);
+            if (s.obstacle || (s.known && !s.traversable)) ok = false;
+            good += s.known;
+            if (s.known && s.traversable) sum += s.z, ++n;
+          }
+        ok = ok && good > 0;
+        ASSERT_EQ(v.nodeValid({c.x(), c.y(), 0.0}), ok) << trial << " " << ix << "," << iy;
+        (ok ? valid : invalid) += 1;
+        // nodeAt = the footprint's surface + sensor height.
+        const auto p = v.nodeAt(c.x(), c.y());
+        if (!inside) {
+          EXPECT_FALSE(p);
+          continue;
+        }
+        const SurfaceCell& s0 = v.at(ix, iy);
+        if (s0.known) {
+          ASSERT_TRUE(p);
+          EXPECT_EQ(p->z(), double(s0.z) + tp.sensor_height);
+        } else if (n == 0) {
+          EXPECT_FALSE(p);
+        } else {
+          ASSERT_TRUE(p);
+          EXPECT_EQ(p->z(), sum / n + tp.sensor_height);  // same summation order: bit-identical
+          ++averaged;
+        }
+      }
+    EXPECT_GT(valid, 100) << trial;
+    EXPECT_GT(invalid, 100) << trial;
+    if (trial != 2) {
+      EXPECT_GT(averaged, 0) << trial;
+    }
+  }
+}
+
 TEST(LocalView, FloorSeenOnlyAsFreeSpaceAboveUnknownIsASurface) {
   // As a 16-channel LiDAR leaves it: the floor voxels were never hit twice (unknown),
   // the air above is free. Plus one occupied patch (hit floor) at the same level.
