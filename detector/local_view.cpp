@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace explore {
 
@@ -84,6 +85,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
   ny_ = std::max(0, int(long(std::floor(f * area.max.y())) - ky0_ + 1));
   if (area.empty()) nx_ = ny_ = 0;
   cells_.assign(std::size_t(nx_) * ny_, SurfaceCell{});
+  surface_.clear();
 
   footprint_.clear();
   const int fr = int(std::ceil(P.footprint_radius / cell_));
@@ -221,6 +223,15 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
       c.traversable = step_ok && grad <= tan_max && std::abs(offset) <= step &&
                       c.clearance >= P.vehicle_height - 1e-6;
     }
+
+  // The footprint surface of every cell, once: nodeAt and edgeTraversable ask for it
+  // tens of thousands of times per window (DSVP's biased draws, every edge step).
+  surface_.resize(cells_.size());
+  for (int iy = 0; iy < ny_; ++iy)
+    for (int ix = 0; ix < nx_; ++ix) {
+      const std::optional<double> z = computeFootprintSurface(ix, iy);
+      surface_[std::size_t(iy) * nx_ + ix] = z ? *z : std::numeric_limits<double>::quiet_NaN();
+    }
 }
 
 std::optional<double> LocalView::surfaceHeight(double x, double y) const {
@@ -278,6 +289,12 @@ std::optional<double> LocalView::footprintSurface(double x, double y) const {
 }
 
 std::optional<double> LocalView::footprintSurfaceAt(int ix, int iy) const {
+  const double z = surface_[std::size_t(iy) * nx_ + ix];
+  if (std::isnan(z)) return std::nullopt;
+  return z;
+}
+
+std::optional<double> LocalView::computeFootprintSurface(int ix, int iy) const {
   const SurfaceCell& c0 = cells_[std::size_t(iy) * nx_ + ix];
   if (c0.known) return double(c0.z);
   // Summed in footprint_ order on both paths (the same double result).
