@@ -134,7 +134,14 @@ struct GainEvaluator::Cache {
   int ncx = 0, ncy = 0, ncz = 0;
   std::vector<std::uint8_t> cells;
   std::vector<std::uint8_t> filled;
-  std::vector<std::int32_t> lin_target, lin_ray;  // linear offsets for the grid's strides
+  // Per target, packed for the counting loop: its linear offset for the grid's strides
+  // and its ray's range in lin_ray (12 bytes: the table stays in L1).
+  struct LinTarget {
+    std::int32_t offset;
+    std::uint32_t ray_begin, ray_end;
+  };
+  std::vector<LinTarget> lin_target;
+  std::vector<std::int32_t> lin_ray;  // linear offsets of the ray cells
   long chunks_filled = 0;
 
   void buildTable(const GainParams& p, double res) {
@@ -282,11 +289,10 @@ struct GainEvaluator::Cache {
     const std::uint8_t* base = &cells[static_cast<std::size_t>(linear(l))];
     if (*base == kOccupied) return 0;
     long count = 0;
-    const std::size_t nt = targets.size();
-    for (std::size_t t = 0; t < nt; ++t) {
-      if (base[lin_target[t]] != kUnknown) continue;
+    for (const LinTarget& t : lin_target) {
+      if (base[t.offset] != kUnknown) continue;
       bool visible = true;
-      for (std::uint32_t r = targets[t].ray_begin, e = targets[t].ray_end; r < e; ++r)
+      for (std::uint32_t r = t.ray_begin; r < t.ray_end; ++r)
         if (base[lin_ray[r]] == kOccupied) {
           visible = false;
           break;
@@ -359,7 +365,8 @@ void GainEvaluator::prepare(const OccupancyMap& map, const Eigen::Vector3d& box_
   c.cells.assign(static_cast<std::size_t>(c.nx) * c.ny * c.nz, kUnknown);
   c.filled.assign(static_cast<std::size_t>(c.ncx) * c.ncy * c.ncz, 0);
   c.lin_target.resize(c.targets.size());
-  for (std::size_t t = 0; t < c.targets.size(); ++t) c.lin_target[t] = c.linear(c.targets[t].d);
+  for (std::size_t t = 0; t < c.targets.size(); ++t)
+    c.lin_target[t] = {c.linear(c.targets[t].d), c.targets[t].ray_begin, c.targets[t].ray_end};
   c.lin_ray.resize(c.ray_cells.size());
   for (std::size_t r = 0; r < c.ray_cells.size(); ++r) c.lin_ray[r] = c.linear(c.ray_cells[r]);
   c.chunks_filled = 0;
