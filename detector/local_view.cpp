@@ -11,6 +11,7 @@ namespace explore {
 namespace {
 constexpr std::uint8_t kUnknown = 0, kFree = 1, kOcc = 2;
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kNotComputed = -std::numeric_limits<double>::infinity();  // surface_ memo
 
 // Writes the state of every map voxel in a box into dense columns (z fastest).
 struct ColumnFill {
@@ -224,14 +225,10 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
                       c.clearance >= P.vehicle_height - 1e-6;
     }
 
-  // The footprint surface of every cell, once: nodeAt and edgeTraversable ask for it
-  // tens of thousands of times per window (DSVP's biased draws, every edge step).
-  surface_.resize(cells_.size());
-  for (int iy = 0; iy < ny_; ++iy)
-    for (int ix = 0; ix < nx_; ++ix) {
-      const std::optional<double> z = computeFootprintSurface(ix, iy);
-      surface_[std::size_t(iy) * nx_ + ix] = z ? *z : std::numeric_limits<double>::quiet_NaN();
-    }
+  // The footprint surface per cell, computed on first use: nodeAt and edgeTraversable
+  // ask for the same cells tens of thousands of times per window (DSVP's biased draws,
+  // every edge step), but only a part of the view's cells.
+  surface_.assign(cells_.size(), kNotComputed);
 }
 
 std::optional<double> LocalView::surfaceHeight(double x, double y) const {
@@ -289,7 +286,11 @@ std::optional<double> LocalView::footprintSurface(double x, double y) const {
 }
 
 std::optional<double> LocalView::footprintSurfaceAt(int ix, int iy) const {
-  const double z = surface_[std::size_t(iy) * nx_ + ix];
+  double& z = surface_[std::size_t(iy) * nx_ + ix];
+  if (z == kNotComputed) {
+    const std::optional<double> v = computeFootprintSurface(ix, iy);
+    z = v ? *v : std::numeric_limits<double>::quiet_NaN();
+  }
   if (std::isnan(z)) return std::nullopt;
   return z;
 }

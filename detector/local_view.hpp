@@ -92,7 +92,7 @@ class LocalView {
   long kx0_ = 0, ky0_ = 0;                      // grid index of cell (0,0), octree-aligned
   std::vector<std::pair<int, int>> footprint_;  // cell offsets within footprint_radius
   std::vector<int> footprint_lin_;              // the same as offsets into cells_
-  std::vector<double> surface_;                 // footprint surface per cell, NaN: none
+  mutable std::vector<double> surface_;         // footprint surface memo per cell, NaN: none
   int footprint_reach_ = 0;                     // largest |dx|, |dy| of the footprint
   std::vector<std::uint8_t> column_;            // scratch: per-column voxel states
   std::vector<double> sat_;                     // scratch: summed-area tables for the slope fit
@@ -101,8 +101,8 @@ class LocalView {
   // Surface under the footprint at x,y: the cell's, else the mean of the known traversable
   // cells within the footprint.
   std::optional<double> footprintSurface(double x, double y) const;
-  // The same for cell (ix, iy) of the grid: surface_ (filled by build() from
-  // computeFootprintSurface, NaN where there is none).
+  // The same for cell (ix, iy) of the grid, memoised in surface_ (computeFootprintSurface
+  // on first use, NaN where there is none). Not thread safe (as the detectors).
   std::optional<double> footprintSurfaceAt(int ix, int iy) const;
   std::optional<double> computeFootprintSurface(int ix, int iy) const;
   bool nodeValidAt(int ix, int iy) const;
