@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 namespace explore {
 
@@ -133,7 +134,14 @@ struct GainEvaluator::Cache {
   int ncx = 0, ncy = 0, ncz = 0;
   std::vector<std::uint8_t> cells;
   std::vector<std::uint8_t> filled;
-  std::vector<std::int32_t> lin_target, lin_ray;  // linear offsets for the grid's strides
+  // Per target, packed for the counting loop: its linear offset for the grid's strides
+  // and its ray's range in lin_ray (12 bytes: the table stays in L1).
+  struct LinTarget {
+    std::int32_t offset;
+    std::uint32_t ray_begin, ray_end;
+  };
+  std::vector<LinTarget> lin_target;
+  std::vector<std::int32_t> lin_ray;  // linear offsets of the ray cells
   long chunks_filled = 0;
 
   void buildTable(const GainParams& p, double res) {
@@ -187,6 +195,11 @@ struct GainEvaluator::Cache {
       if (corner[a] > ghi[a] || corner[a] + size - 1 < glo[a]) return;
     if (!tree->nodeHasChildren(n)) {
       const std::uint8_t v = tree->isNodeOccupied(n) ? kOccupied : kFree;
+      if (size == 1) {  // a finest leaf (most of them): one cell, inside the box (tested above)
+        cells[static_cast<std::size_t>(((corner[2] - kmin[2]) * ny + corner[1] - kmin[1]) * nx + corner[0] -
+                                       kmin[0])] = v;
+        return;
+      }
       const int ax = std::max(glo[0], corner[0]) - kmin[0], bx = std::min(ghi[0], corner[0] + size - 1) - kmin[0];
       const int ay = std::max(glo[1], corner[1]) - kmin[1], by = std::min(ghi[1], corner[1] + size - 1) - kmin[1];
       const int az = std::max(glo[2], corner[2]) - kmin[2], bz = std::min(ghi[2], corner[2] + size - 1) - kmin[2];
@@ -198,12 +211,51 @@ struct GainEvaluator::Cache {
       return;
     }
     const int half = size / 2;
+    // Children overlapping the box, prefetched before the descent (the cost is the
+    // cache miss on each node).
+    const octomap::OcTreeNode* child[8];
+    std::array<int, 3> cc[8];
+    int k = 0;
     for (unsigned i = 0; i < 8; ++i) {
       if (!tree->nodeChildExists(n, i)) continue;  // unknown: cells stay kUnknown
       const std::array<int, 3> c = {corner[0] + int(i & 1u) * half, corner[1] + int((i >> 1) & 1u) * half,
                                     corner[2] + int((i >> 2) & 1u) * half};
-      fillRec(tree->getNodeChild(n, i), c, half, glo, ghi);
+      bool overlaps = true;
+      for (int a = 0; a < 3; ++a)
+        if (c[a] > ghi[a] || c[a] + half - 1 < glo[a]) overlaps = false;
+      if (!overlaps) continue;
+      child[k] = tree->getNodeChild(n, i);
+      __builtin_prefetch(child[k]);
+      cc[k++] = c;
     }
+    for (int j = 0; j < k; ++j) fillRec(child[j], cc[j], half, glo, ghi);
+  }
+
+  // State of the voxel with octree key k from the dense grid (its chunk filled on
+  // demand); -1 when k lies outside the prepared box.
+  int denseState(const octomap::OcTreeKey& k) {
+    const int x = int(k[0]) - kmin[0], y = int(k[1]) - kmin[1], z = int(k[2]) - kmin[2];
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return -1;
+    const int cx = x / CX, cy = y / CY, cz = z / CZ;
+    std::uint8_t& f = filled[static_cast<std::size_t>((cz * ncy + cy) * ncx + cx)];
+    if (!f) {
+      f = 1;
+      ++chunks_filled;
+      fillBox({cx * CX, cy * CY, cz * CZ},
+              {std::min(nx, (cx + 1) * CX) - 1, std::min(ny, (cy + 1) * CY) - 1, std::min(nz, (cz + 1) * CZ) - 1});
+    }
+    return cells[static_cast<std::size_t>((z * ny + y) * nx + x)];
+  }
+
+  // The state as OccupancyMap::state reads it (search + isNodeOccupied), from the
+  // grid when the key is inside the box.
+  std::uint8_t stateOf(const octomap::OcTree& t, const octomap::OcTreeKey& k) {
+    if (tree == &t) {
+      const int s = denseState(k);
+      if (s >= 0) return static_cast<std::uint8_t>(s);
+    }
+    const octomap::OcTreeNode* n = t.search(k);
+    return n == nullptr ? kUnknown : (t.isNodeOccupied(n) ? kOccupied : kFree);
   }
 
   // Ensures the neighbourhood of local voxel l is filled; false if it leaves the box.
@@ -237,11 +289,10 @@ struct GainEvaluator::Cache {
     const std::uint8_t* base = &cells[static_cast<std::size_t>(linear(l))];
     if (*base == kOccupied) return 0;
     long count = 0;
-    const std::size_t nt = targets.size();
-    for (std::size_t t = 0; t < nt; ++t) {
-      if (base[lin_target[t]] != kUnknown) continue;
+    for (const LinTarget& t : lin_target) {
+      if (base[t.offset] != kUnknown) continue;
       bool visible = true;
-      for (std::uint32_t r = targets[t].ray_begin, e = targets[t].ray_end; r < e; ++r)
+      for (std::uint32_t r = t.ray_begin; r < t.ray_end; ++r)
         if (base[lin_ray[r]] == kOccupied) {
           visible = false;
           break;
@@ -314,7 +365,8 @@ void GainEvaluator::prepare(const OccupancyMap& map, const Eigen::Vector3d& box_
   c.cells.assign(static_cast<std::size_t>(c.nx) * c.ny * c.nz, kUnknown);
   c.filled.assign(static_cast<std::size_t>(c.ncx) * c.ncy * c.ncz, 0);
   c.lin_target.resize(c.targets.size());
-  for (std::size_t t = 0; t < c.targets.size(); ++t) c.lin_target[t] = c.linear(c.targets[t].d);
+  for (std::size_t t = 0; t < c.targets.size(); ++t)
+    c.lin_target[t] = {c.linear(c.targets[t].d), c.targets[t].ray_begin, c.targets[t].ray_end};
   c.lin_ray.resize(c.ray_cells.size());
   for (std::size_t r = 0; r < c.ray_cells.size(); ++r) c.lin_ray[r] = c.linear(c.ray_cells[r]);
   c.chunks_filled = 0;
@@ -348,6 +400,73 @@ double GainEvaluator::gain(const OccupancyMap& map, const Eigen::Vector3d& node)
   if (static_cast<double>(n) < params_.min_effective_gain) return 0.0;
   const double res = map.tree().getResolution();
   return static_cast<double>(n) * res * res * res;
+}
+
+CellState GainEvaluator::state(const OccupancyMap& map, const Eigen::Vector3d& p) const {
+  const octomap::OcTree& tree = map.tree();
+  octomap::OcTreeKey k;
+  // As OcTree::search(double x, double y, double z): the key from the double coordinates.
+  if (!tree.coordToKeyChecked(p.x(), p.y(), p.z(), k)) return CellState::Unknown;
+  const std::uint8_t s = cache_->stateOf(tree, k);
+  return s == kUnknown ? CellState::Unknown : (s == kOccupied ? CellState::Occupied : CellState::Free);
+}
+
+bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  // The voxels of OccupancyMap::lineOfSight: octomap's computeRayKeys on the float
+  // points (its DDA copied below with the same float / double arithmetic, so the same
+  // keys), then the end voxel. Each is looked up as it is reached and the walk stops
+  // at the first occupied one: the same answer without building the key list.
+  Cache& c = *cache_;
+  const octomap::OcTree& tree = map.tree();
+  const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
+  const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
+  const auto occupied = [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) == kOccupied; };
+  if (occupied(key_end)) return false;
+  if (key_origin == key_end) return true;  // computeRayKeys: empty ray
+  if (occupied(key_origin)) return false;
+
+  // OcTreeBaseImpl::computeRayKeys (octomap 1.9.7), initialisation.
+  const double resolution = tree.getResolution();
+  octomap::point3d direction = (end - origin);
+  const float length = (float)direction.norm();
+  direction /= length;
+  int step[3];
+  double tMax[3];
+  double tDelta[3];
+  octomap::OcTreeKey current_key = key_origin;
+  for (unsigned int i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0)
+      step[i] = 1;
+    else if (direction(i) < 0.0)
+      step[i] = -1;
+    else
+      step[i] = 0;
+    if (step[i] != 0) {
+      double voxelBorder = tree.keyToCoord(current_key[i]);
+      voxelBorder += (float)(step[i] * resolution * 0.5);
+      tMax[i] = (voxelBorder - origin(i)) / direction(i);
+      tDelta[i] = resolution / std::fabs(direction(i));
+    } else {
+      tMax[i] = std::numeric_limits<double>::max();
+      tDelta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  // Incremental phase: every key computeRayKeys would add, checked on the way.
+  while (true) {
+    unsigned int dim;
+    if (tMax[0] < tMax[1])
+      dim = tMax[0] < tMax[2] ? 0 : 2;
+    else
+      dim = tMax[1] < tMax[2] ? 1 : 2;
+    current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + step[dim]);
+    tMax[dim] += tDelta[dim];
+    if (current_key == key_end) return true;
+    const double dist_from_origin = std::min(std::min(tMax[0], tMax[1]), tMax[2]);
+    if (dist_from_origin > length) return true;
+    if (occupied(current_key)) return false;
+  }
 }
 
 long GainEvaluator::chunksFilled() const { return cache_->chunks_filled; }

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace explore {
 
 namespace {
 constexpr std::uint8_t kUnknown = 0, kFree = 1, kOcc = 2;
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kNotComputed = -std::numeric_limits<double>::infinity();  // surface_ memo
 
 // Writes the state of every map voxel in a box into dense columns (z fastest).
 struct ColumnFill {
@@ -59,10 +61,12 @@ Eigen::Vector2d LocalView::cellCentre(int ix, int iy) const {
 }
 
 bool LocalView::index(double x, double y, int& ix, int& iy) const {
-  // Same discretisation as octomap::OcTreeBaseImpl::coordToKey.
-  const double f = 1.0 / cell_;
-  const long kx = long(std::floor(f * x)) - kx0_;
-  const long ky = long(std::floor(f * y)) - ky0_;
+  // Same discretisation as octomap::OcTreeBaseImpl::coordToKey (floor without the libm
+  // call: the same value for |f x| < 2^62).
+  const double fx = inv_cell_ * x, fy = inv_cell_ * y;
+  long kx = long(fx), ky = long(fy);
+  kx -= long(fx < double(kx)) + kx0_;
+  ky -= long(fy < double(ky)) + ky0_;
   if (kx < 0 || ky < 0 || kx >= nx_ || ky >= ny_) return false;
   ix = int(kx);
   iy = int(ky);
@@ -73,7 +77,8 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
   const octomap::OcTree& tree = map.tree();
   area_ = area;
   cell_ = tree.getResolution();
-  const double f = 1.0 / cell_;
+  inv_cell_ = 1.0 / cell_;
+  const double f = inv_cell_;
   const TerrainParams& P = params_;
   kx0_ = long(std::floor(f * area.min.x()));
   ky0_ = long(std::floor(f * area.min.y()));
@@ -81,12 +86,19 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
   ny_ = std::max(0, int(long(std::floor(f * area.max.y())) - ky0_ + 1));
   if (area.empty()) nx_ = ny_ = 0;
   cells_.assign(std::size_t(nx_) * ny_, SurfaceCell{});
+  surface_.clear();
 
   footprint_.clear();
   const int fr = int(std::ceil(P.footprint_radius / cell_));
   for (int dy = -fr; dy <= fr; ++dy)
     for (int dx = -fr; dx <= fr; ++dx)
       if (std::hypot(dx * cell_, dy * cell_) <= P.footprint_radius + 1e-9) footprint_.emplace_back(dx, dy);
+  footprint_reach_ = 0;
+  footprint_lin_.clear();
+  for (const auto& [dx, dy] : footprint_) {
+    footprint_reach_ = std::max({footprint_reach_, std::abs(dx), std::abs(dy)});
+    footprint_lin_.push_back(dy * nx_ + dx);
+  }
   if (nx_ == 0 || ny_ == 0) return;
 
   // Column extent in z (voxel indices): surfaces with their top in
@@ -212,6 +224,11 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
       c.traversable = step_ok && grad <= tan_max && std::abs(offset) <= step &&
                       c.clearance >= P.vehicle_height - 1e-6;
     }
+
+  // The footprint surface per cell, computed on first use: nodeAt and edgeTraversable
+  // ask for the same cells tens of thousands of times per window (DSVP's biased draws,
+  // every edge step), but only a part of the view's cells.
+  surface_.assign(cells_.size(), kNotComputed);
 }
 
 std::optional<double> LocalView::surfaceHeight(double x, double y) const {
@@ -233,7 +250,25 @@ const SurfaceCell* LocalView::cell(double x, double y) const {
 bool LocalView::nodeValid(const Eigen::Vector3d& p) const {
   int ix, iy;
   if (!index(p.x(), p.y(), ix, iy)) return false;
+  return nodeValidAt(ix, iy);
+}
+
+bool LocalView::interior(int ix, int iy) const {
+  return ix >= footprint_reach_ && iy >= footprint_reach_ && ix < nx_ - footprint_reach_ &&
+         iy < ny_ - footprint_reach_;
+}
+
+bool LocalView::nodeValidAt(int ix, int iy) const {
   int good = 0;
+  if (interior(ix, iy)) {  // the whole footprint is inside: no bounds checks
+    const SurfaceCell* c0 = &cells_[std::size_t(iy) * nx_ + ix];
+    for (const int o : footprint_lin_) {
+      const SurfaceCell& c = c0[o];
+      if (c.obstacle || (c.known && !c.traversable)) return false;
+      good += c.known;
+    }
+    return good > 0;
+  }
   for (const auto& [dx, dy] : footprint_) {
     const int x = ix + dx, y = iy + dy;
     if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
@@ -247,15 +282,37 @@ bool LocalView::nodeValid(const Eigen::Vector3d& p) const {
 std::optional<double> LocalView::footprintSurface(double x, double y) const {
   int ix, iy;
   if (!index(x, y, ix, iy)) return std::nullopt;
+  return footprintSurfaceAt(ix, iy);
+}
+
+std::optional<double> LocalView::footprintSurfaceAt(int ix, int iy) const {
+  double& z = surface_[std::size_t(iy) * nx_ + ix];
+  if (z == kNotComputed) {
+    const std::optional<double> v = computeFootprintSurface(ix, iy);
+    z = v ? *v : std::numeric_limits<double>::quiet_NaN();
+  }
+  if (std::isnan(z)) return std::nullopt;
+  return z;
+}
+
+std::optional<double> LocalView::computeFootprintSurface(int ix, int iy) const {
   const SurfaceCell& c0 = cells_[std::size_t(iy) * nx_ + ix];
   if (c0.known) return double(c0.z);
+  // Summed in footprint_ order on both paths (the same double result).
   double sum = 0;
   int n = 0;
-  for (const auto& [dx, dy] : footprint_) {
-    const int px = ix + dx, py = iy + dy;
-    if (px < 0 || py < 0 || px >= nx_ || py >= ny_) continue;
-    const SurfaceCell& c = cells_[std::size_t(py) * nx_ + px];
-    if (c.known && c.traversable) sum += c.z, ++n;
+  if (interior(ix, iy)) {
+    for (const int o : footprint_lin_) {
+      const SurfaceCell& c = (&c0)[o];
+      if (c.known && c.traversable) sum += c.z, ++n;
+    }
+  } else {
+    for (const auto& [dx, dy] : footprint_) {
+      const int px = ix + dx, py = iy + dy;
+      if (px < 0 || py < 0 || px >= nx_ || py >= ny_) continue;
+      const SurfaceCell& c = cells_[std::size_t(py) * nx_ + px];
+      if (c.known && c.traversable) sum += c.z, ++n;
+    }
   }
   if (n == 0) return std::nullopt;
   return sum / n;
@@ -269,8 +326,9 @@ bool LocalView::edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d&
   std::optional<double> prev, first, last;
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector2d q = a2 + (b2 - a2) * (double(i) / n);
-    if (!nodeValid(Eigen::Vector3d(q.x(), q.y(), 0.0))) return false;
-    const std::optional<double> z = footprintSurface(q.x(), q.y());
+    int ix, iy;  // one lookup for both checks (nodeValid and footprintSurface of q)
+    if (!index(q.x(), q.y(), ix, iy) || !nodeValidAt(ix, iy)) return false;
+    const std::optional<double> z = footprintSurfaceAt(ix, iy);
     if (z && prev && std::abs(*z - *prev) > step) return false;
     if (z) {
       prev = z;
