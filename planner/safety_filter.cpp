@@ -56,9 +56,13 @@ double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid
 
 double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const VelocityCommand& c, double floor) const {
   const double a = std::max(body_.max_accel, 1e-3), h = std::max(p_.step_s, 1e-3);
-  Eigen::Vector2d p = p0;
-  double yaw = yaw0, v = speed_, best = kInf;
-  // Held for hold_s, then a straight stop: the filter can always choose to stop next tick.
+  // The poses first (held for hold_s, then a straight stop: the filter can always
+  // choose to stop next tick), then only the cells near their bounding box.
+  thread_local std::vector<Eigen::Vector3d> poses;  // x, y, yaw
+  thread_local std::vector<const Eigen::Vector3d*> near;
+  poses.clear();
+  Eigen::Vector2d p = p0, lo = p0, hi = p0;
+  double yaw = yaw0, v = speed_;
   for (double t = h; t <= p_.hold_s + 1e-9 || std::abs(v) > 1e-9; t += h) {
     const bool hold = t <= p_.hold_s + 1e-9;
     const double target = hold ? c.forward : 0.0;
@@ -68,8 +72,22 @@ double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const Veloc
     p += 0.5 * (v + v1) * h * Eigen::Vector2d(std::cos(mid), std::sin(mid));
     yaw += w * h;
     v = v1;
-    const double cy = std::cos(yaw), sy = std::sin(yaw);
-    for (const auto& cell : cells_) best = std::min(best, gap(cell, p, cy, sy));
+    poses.emplace_back(p.x(), p.y(), yaw);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  // A cell farther than this from the box cannot set a gap below `floor`... nor any
+  // gap the caller compares: it is at least reach - half_diag away from every pose.
+  const double reach = 0.5 * std::hypot(body_.length, body_.width) + std::max(floor, p_.clearance) + 0.5;
+  near.clear();
+  for (const auto& cell : cells_)
+    if (cell.x() >= lo.x() - reach && cell.x() <= hi.x() + reach && cell.y() >= lo.y() - reach &&
+        cell.y() <= hi.y() + reach)
+      near.push_back(&cell);
+  double best = kInf;
+  for (const Eigen::Vector3d& q : poses) {
+    const double cy = std::cos(q.z()), sy = std::sin(q.z());
+    for (const Eigen::Vector3d* cell : near) best = std::min(best, gap(*cell, q.head<2>(), cy, sy));
     if (best < floor) break;  // below what any use of the margin needs
   }
   return best;

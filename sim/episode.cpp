@@ -255,8 +255,10 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
   Lidar lidar(scene, config.lidar, deriveSeed(options.seed, kLidarSeedStream));
   Vehicle vehicle(world.mesh, world.start, config.vehicle);
   OccupancyMap map(config.map);
-  ExploredVolume explored;            // the CMU metric: every hit, at any range
-  ExploredVolume explored_in_bounds;  // hits inside the world bounds, for coverage
+  // Dense over the mesh's extent (every hit lies on the mesh), same counts as a hash set.
+  const Eigen::AlignedBox3d mesh_box = world.mesh.bounds();
+  ExploredVolume explored(0.5, mesh_box);             // the CMU metric: every hit, at any range
+  ExploredVolume explored_in_bounds(0.5, mesh_box);   // hits inside the world bounds, for coverage
   TravelDistance travel;
 
   Eigen::AlignedBox3d outer = world.mesh.bounds();

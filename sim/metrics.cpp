@@ -20,18 +20,43 @@ void ExploredVolume::addScan(const Scan& scan) {
     if (r.hit) addPoint(r.p_world);
 }
 
+ExploredVolume::ExploredVolume(double voxel, const Eigen::AlignedBox3d& box) : voxel_(voxel) {
+  if (box.isEmpty() || !(voxel > 0)) return;
+  std::int64_t cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    lo_[a] = std::int64_t(std::floor(box.min()[a] / voxel));
+    n_[a] = std::int64_t(std::floor(box.max()[a] / voxel)) - lo_[a] + 1;
+    cells *= n_[a];
+  }
+  if (cells > (std::int64_t(1) << 32)) {  // beyond 512 MB of bits: hash set only
+    n_[0] = n_[1] = n_[2] = 0;
+    return;
+  }
+  bits_.assign(static_cast<std::size_t>((cells + 63) / 64), 0);
+}
+
 void ExploredVolume::addPoint(const Eigen::Vector3f& p) {
   if (!p.allFinite()) return;
   const double inv = 1.0 / voxel_;
-  const std::uint64_t key = packVoxel(std::int64_t(std::floor(p.x() * inv)), std::int64_t(std::floor(p.y() * inv)),
-                                     std::int64_t(std::floor(p.z() * inv)));
+  const std::int64_t ix = std::int64_t(std::floor(p.x() * inv)), iy = std::int64_t(std::floor(p.y() * inv)),
+                     iz = std::int64_t(std::floor(p.z() * inv));
+  const std::int64_t dx = ix - lo_[0], dy = iy - lo_[1], dz = iz - lo_[2];
+  if (dx >= 0 && dy >= 0 && dz >= 0 && dx < n_[0] && dy < n_[1] && dz < n_[2]) {
+    const std::uint64_t bit = static_cast<std::uint64_t>((dz * n_[1] + dy) * n_[0] + dx);
+    std::uint64_t& word = bits_[bit >> 6];
+    const std::uint64_t m = std::uint64_t(1) << (bit & 63);
+    dense_count_ += (word & m) == 0;
+    word |= m;
+    return;
+  }
+  const std::uint64_t key = packVoxel(ix, iy, iz);
   std::uint64_t& slot = recent_[(key * 0x9E3779B97F4A7C15ull) >> 52];  // top 12 bits: 4096 slots
   if (slot == key) return;
   keys_.insert(key);
   slot = key;
 }
 
-double ExploredVolume::volume() const { return voxel_ * voxel_ * voxel_ * double(keys_.size()); }
+double ExploredVolume::volume() const { return voxel_ * voxel_ * voxel_ * double(voxels()); }
 
 void TravelDistance::update(const Eigen::Vector3d& p) {
   if (!has_last_) {

@@ -14,10 +14,13 @@ namespace explore {
 class ExploredVolume {
  public:
   explicit ExploredVolume(double voxel = 0.5) : voxel_(voxel) {}
+  // Same metric, with a dense bitset over `dense_box` (e.g. the world mesh's bounds)
+  // for speed; points outside it fall back to the hash set.
+  ExploredVolume(double voxel, const Eigen::AlignedBox3d& dense_box);
   void addScan(const Scan& scan);
   void addPoint(const Eigen::Vector3f& p);
   double volume() const;  // voxel^3 x occupied voxels
-  std::size_t voxels() const { return keys_.size(); }
+  std::size_t voxels() const { return keys_.size() + dense_count_; }
 
  private:
   double voxel_;
@@ -25,6 +28,10 @@ class ExploredVolume {
   // Keys known to be in keys_, direct-mapped: neighbouring hits of a scan mostly
   // fall into voxels already counted, and this skips their hash-set lookups.
   std::vector<std::uint64_t> recent_ = std::vector<std::uint64_t>(4096, ~std::uint64_t{0});
+  // Dense part: voxel indices [lo, lo + n) per axis, one bit each.
+  std::int64_t lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
+  std::vector<std::uint64_t> bits_;
+  std::size_t dense_count_ = 0;
 };
 
 // 3D path length, accumulated in steps of at least `step` metres (CMU: 0.2 m).

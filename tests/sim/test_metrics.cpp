@@ -2,6 +2,8 @@
 #include "sim/metrics.hpp"
 
 #include <gtest/gtest.h>
+
+#include <random>
 #include <unistd.h>
 
 #include <cstdio>
@@ -78,5 +80,30 @@ TEST(CsvWriter, RowsAreOnDiskImmediately) {
   EXPECT_THROW(CsvWriter("/nonexistent-dir/x.csv", "a"), std::runtime_error);
 }
 
+}  // namespace
+}  // namespace explore
+
+namespace explore {
+namespace {
+// The dense bitset is a cache of the same set: equal counts to the plain hash set,
+// for points inside the box, on its faces and outside it.
+TEST(ExploredVolume, DenseBoxCountsLikeTheHashSet) {
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-10.2, -5, -1), Eigen::Vector3d(10, 7.3, 4));
+  ExploredVolume plain(0.5), dense(0.5, box);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> x(-14, 14), y(-9, 11), z(-3, 6);
+  for (int i = 0; i < 200000; ++i) {
+    const Eigen::Vector3f p(x(rng), y(rng), z(rng));
+    plain.addPoint(p);
+    dense.addPoint(p);
+  }
+  for (const Eigen::Vector3d& c : {box.min(), box.max()}) {  // the corners themselves
+    plain.addPoint(c.cast<float>());
+    dense.addPoint(c.cast<float>());
+  }
+  EXPECT_GT(plain.voxels(), 10000u);
+  EXPECT_EQ(dense.voxels(), plain.voxels());
+  EXPECT_DOUBLE_EQ(dense.volume(), plain.volume());
+}
 }  // namespace
 }  // namespace explore
