@@ -14,11 +14,12 @@
 namespace explore {
 
 struct ObstacleGridParams {
-  double cell = 0.2;              // m; CMU terrain analysis: 0.2 m planar voxels
-  double obstacle_height = 0.1;   // m; vertical extent that makes an obstacle. Our choice: the
-                                  // chassis clears 0.15 m, ground cells span <= 0.065 m on 13 deg
-                                  // slopes (CMU's terrain analysis uses 0.2 m for a taller vehicle);
-                                  // at 0.15 m a 0.16 m rock edge went unseen (forest, 600 s, seed 2)
+  double cell = 0.1;              // m; our choice (CMU's terrain analysis uses 0.2 m planar voxels):
+                                  // at 0.1 m ground on a 13 deg slope spans <= 0.033 m per cell
+  double obstacle_height = 0.06;  // m; vertical extent that makes an obstacle. Our choice: the wheels
+                                  // (0.1 m spheres) meet a step's face below their centre; at 0.2 m
+                                  // cells and 0.1 m a 9 cm rock went unseen and was hit 5 times in
+                                  // a 1800 s forest run (DSVP, seed 1), at 0.1 m / 0.06 m none
   double band_below = 1.5;        // m below the robot's ground: points lower are not terrain near it
   double band_above = 1.0;        // m above the robot's ground: the vehicle's height (overhangs
                                   // higher than this do not touch it)

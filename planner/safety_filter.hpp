@@ -26,7 +26,7 @@ struct SafetyParams {
   // m between an obstacle cell (its centre less half a cell) and the body rectangle.
   // Our choice: the planner's footprint (0.65 m around the centre) leaves 0.23 m from
   // a view cell's centre to the corners of a 0.6 m body, i.e. 0.06 m past its half cell;
-  // at the sides 0.35 m. Fine grid cells (0.1 m half) keep 0.1 m more.
+  // at the sides 0.35 m. Fine grid cells (0.05 m half) keep 0.12 m more.
   double clearance = 0.1;
   double hold_s = 0.25;    // s a candidate command is assumed held before braking (replanned every tick)
   double step_s = 0.05;    // s between rolled-out poses

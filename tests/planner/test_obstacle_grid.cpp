@@ -35,25 +35,25 @@ TEST(ObstacleGrid, WallIsAnObstacleGroundIsNot) {
 }
 
 TEST(ObstacleGrid, SlopesWithinTheVehicleLimitAreNotObstacles) {
-  // 13 deg (the forest's steepest) across every direction of a cell: <= 0.065 m per 0.2 m cell.
+  // 13 deg (the forest's steepest), diagonally across the cells: <= 0.033 m per 0.1 m cell.
   ObstacleGrid g(ObstacleGridParams{}, bounds(-5, -5, 5, 5));
   const double k = std::tan(13.0 * M_PI / 180.0);
   for (double x = -2; x < 2; x += 0.02)
     for (double y = -2; y < 2; y += 0.02) g.addPoint({float(x), float(y), float(k * (x + y) / std::sqrt(2.0))});
-  for (double x = -1.9; x < 1.9; x += 0.2)
-    for (double y = -1.9; y < 1.9; y += 0.2) EXPECT_FALSE(g.obstacle(x, y)) << x << "," << y;
+  for (double x = -1.95; x < 1.9; x += 0.1)
+    for (double y = -1.95; y < 1.9; y += 0.1) EXPECT_FALSE(g.obstacle(x, y)) << x << "," << y;
 }
 
-TEST(ObstacleGrid, AStepOfTheChassisClearanceIsAnObstacle) {
+TEST(ObstacleGrid, AStepBelowTheWheelCentreIsAnObstacle) {
   ObstacleGrid g(ObstacleGridParams{}, bounds(-5, -5, 5, 5));
-  // The edge of a 0.12 m rock: ground and rock top points in one cell.
-  g.addPoint({0.05f, 0.05f, 0.0f});
-  g.addPoint({0.15f, 0.05f, 0.12f});
-  EXPECT_TRUE(g.obstacle(0.1, 0.1));
-  // 0.08 m: below obstacle_height, not an obstacle.
-  g.addPoint({1.05f, 0.05f, 0.0f});
-  g.addPoint({1.15f, 0.05f, 0.08f});
-  EXPECT_FALSE(g.obstacle(1.1, 0.1));
+  // The edge of an 8 cm rock: ground and rock top points in one 0.1 m cell.
+  g.addPoint({0.02f, 0.02f, 0.0f});
+  g.addPoint({0.08f, 0.02f, 0.08f});
+  EXPECT_TRUE(g.obstacle(0.05, 0.05));
+  // 4 cm: below obstacle_height (0.06 m), not an obstacle.
+  g.addPoint({1.02f, 0.02f, 0.0f});
+  g.addPoint({1.08f, 0.02f, 0.04f});
+  EXPECT_FALSE(g.obstacle(1.05, 0.05));
 }
 
 TEST(ObstacleGrid, InsertKeepsTheBandAndRangeAroundTheRobot) {
@@ -76,7 +76,9 @@ TEST(ObstacleGrid, InsertKeepsTheBandAndRangeAroundTheRobot) {
 }
 
 TEST(ObstacleGrid, ObstaclesNearMatchesBruteForce) {
-  ObstacleGrid g(ObstacleGridParams{}, bounds(-10, -10, 10, 10));
+  ObstacleGridParams gp;
+  gp.cell = 0.2;  // the brute force below steps 0.2 m cells
+  ObstacleGrid g(gp, bounds(-10, -10, 10, 10));
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-10.5f, 10.5f), z(0.0f, 0.3f);
   for (int i = 0; i < 4000; ++i) g.addPoint({u(rng), u(rng), z(rng)});

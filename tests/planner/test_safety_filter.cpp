@@ -17,6 +17,13 @@ Rect bounds() {
   return r;
 }
 
+// The cases below are laid out on 0.2 m cells.
+ObstacleGridParams grid02() {
+  ObstacleGridParams p;
+  p.cell = 0.2;
+  return p;
+}
+
 Pose at(double x, double y, double yaw) {
   Pose p;
   p.position = {x, y, 0};
@@ -46,7 +53,7 @@ struct Unicycle {
 
 TEST(SafetyFilter, FreeSpacePassesUnchanged) {
   const LocalView view;
-  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  ObstacleGrid grid(grid02(), bounds());
   SafetyFilter f;
   const VelocityCommand c{2.0, 0.3};
   const VelocityCommand out = f.filter(view, &grid, at(0, 0, 0), c, 0.005);
@@ -57,7 +64,7 @@ TEST(SafetyFilter, FreeSpacePassesUnchanged) {
 
 TEST(SafetyFilter, FullSpeedAtAWallStopsShortOfIt) {
   const LocalView view;
-  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  ObstacleGrid grid(grid02(), bounds());
   wallX(grid, 5.05, -3, 3);  // its cells span x 5.0..5.2
   SafetyFilter f;
   Unicycle u;
@@ -74,7 +81,7 @@ TEST(SafetyFilter, FullSpeedAtAWallStopsShortOfIt) {
 
 TEST(SafetyFilter, TurningInPlaceNextToAPoleIsRefusedBackingAwayIsNot) {
   const LocalView view;
-  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  ObstacleGrid grid(grid02(), bounds());
   // A pole cell whose near edge is 0.12 m from the body's left side (y = 0.3): a
   // turn in place swings a corner (0.42 m from the centre) into it.
   pole(grid, 0.1, 0.52);  // cell y 0.4..0.6, edge at y = 0.4
@@ -98,7 +105,7 @@ TEST(SafetyFilter, TurningInPlaceNextToAPoleIsRefusedBackingAwayIsNot) {
 
 TEST(SafetyFilter, CloserThanTheClearanceItCreepsOnAfterEscapeTime) {
   const LocalView view;
-  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  ObstacleGrid grid(grid02(), bounds());
   wallX(grid, 0.51, -1, 1);  // cells x 0.4..0.6: 0.1 m ahead of the body's front
   SafetyFilter f;
   Unicycle u;
@@ -143,7 +150,7 @@ TEST(SafetyFilter, BoxedInItStaysStopped) {
 
 TEST(SafetyFilter, DisabledPassesEverything) {
   const LocalView view;
-  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  ObstacleGrid grid(grid02(), bounds());
   wallX(grid, 0.5, -1, 1);
   SafetyParams p;
   p.enabled = false;
@@ -153,7 +160,7 @@ TEST(SafetyFilter, DisabledPassesEverything) {
 
 TEST(SafetyFilter, ClearanceIsTheGapToTheCellSquare) {
   const LocalView view;
-  ObstacleGrid grid(ObstacleGridParams{}, bounds());
+  ObstacleGrid grid(grid02(), bounds());
   pole(grid, 1.05, 0.05);  // cell x 1.0..1.2, y 0..0.2; its centre 0.75 m ahead of the body's front
   SafetyFilter f;
   // Gap from the body front (x = 0.3) to the cell centre (1.1) less half a cell (0.1).

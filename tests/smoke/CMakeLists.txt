@@ -9,10 +9,10 @@
 # deterministic: a run that collides fails every time until the vehicle,
 # terrain check or follower is fixed.
 set(SMOKE_DURATION 120)
-set(SMOKE_MIN_corridor_ada 1588)  # measured: 2270 m^3
-set(SMOKE_MIN_corridor_dsvp 1073)  # measured: 1534 m^3
-set(SMOKE_MIN_forest_ada 7550)  # measured: 10786 m^3
-set(SMOKE_MIN_forest_dsvp 7472)  # measured: 10676 m^3
+set(SMOKE_MIN_corridor_ada 1509)  # measured: 2156 m^3
+set(SMOKE_MIN_corridor_dsvp 1062)  # measured: 1517 m^3
+set(SMOKE_MIN_forest_ada 6588)  # measured: 9413 m^3
+set(SMOKE_MIN_forest_dsvp 7467)  # measured: 10667 m^3
 set(SMOKE_MIN_garage_ada 5688)  # measured: 8127 m^3
 set(SMOKE_MIN_garage_dsvp 6492)  # measured: 9275 m^3
 
