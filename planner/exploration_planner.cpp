@@ -360,11 +360,15 @@ struct ExplorationPlanner::Impl {
           planned_out = true;
         } else {
           std::vector<Eigen::Vector3d> pts{rp};
-          // A start node the robot already stands at (within merge_radius) is not
-          // driven to: replanned every cycle, it is often just behind the robot, and
-          // turning back to it each time made the robot spin in place for minutes.
-          const bool at_first = s.nodes.size() > 1 && (graph.position(s.nodes.front()) - rp).head<2>().norm() <= pp.merge_radius;
-          for (size_t k = at_first ? 1 : 0; k < s.nodes.size(); ++k) pts.push_back(graph.position(s.nodes[k]));
+          // Nodes the robot already stands at (within merge_radius) are not driven to,
+          // nor anything before the last of them: replanned every cycle, such a node is
+          // often just behind the robot, or the path leaves it and comes back to it, and
+          // turning back each time made the robot spin or shuttle between two nodes for
+          // minutes (corridor, DSVP, 1800 s).
+          size_t from = 0;
+          for (size_t k = 0; k + 1 < s.nodes.size(); ++k)
+            if ((graph.position(s.nodes[k]) - rp).head<2>().norm() <= pp.merge_radius) from = k + 1;
+          for (size_t k = from; k < s.nodes.size(); ++k) pts.push_back(graph.position(s.nodes[k]));
           path = shortcut(pts, check, area);
           follower.setPath(path);
           stats.path_length = s.cost;
