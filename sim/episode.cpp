@@ -297,7 +297,6 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
     st.snapshot += secondsSince(t0);
   };
 
-
   Scan scan;
   bool have_scan = false;
   double pending_runtime_ms = 0;  // planning-cycle runtime since the last metrics row

@@ -49,11 +49,7 @@ void ExploredVolume::addPoint(const Eigen::Vector3f& p) {
     word |= m;
     return;
   }
-  const std::uint64_t key = packVoxel(ix, iy, iz);
-  std::uint64_t& slot = recent_[(key * 0x9E3779B97F4A7C15ull) >> 52];  // top 12 bits: 4096 slots
-  if (slot == key) return;
-  keys_.insert(key);
-  slot = key;
+  keys_.insert(packVoxel(ix, iy, iz));
 }
 
 double ExploredVolume::volume() const { return voxel_ * voxel_ * voxel_ * double(voxels()); }

@@ -25,9 +25,6 @@ class ExploredVolume {
  private:
   double voxel_;
   std::unordered_set<std::uint64_t> keys_;
-  // Keys known to be in keys_, direct-mapped: neighbouring hits of a scan mostly
-  // fall into voxels already counted, and this skips their hash-set lookups.
-  std::vector<std::uint64_t> recent_ = std::vector<std::uint64_t>(4096, ~std::uint64_t{0});
   // Dense part: voxel indices [lo, lo + n) per axis, one bit each.
   std::int64_t lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
   std::vector<std::uint64_t> bits_;
