@@ -46,8 +46,7 @@ void ObstacleGrid::insert(const Scan& scan, double ground_z) {
 bool ObstacleGrid::obstacle(double x, double y) const {
   int ix, iy;
   if (!index(x, y, ix, iy)) return false;
-  const Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
-  return c.zmax - c.zmin > p_.obstacle_height;
+  return isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix]);
 }
 
 void ObstacleGrid::obstaclesNear(const Eigen::Vector2d& p, double radius, std::vector<Eigen::Vector2d>& out) const {
@@ -55,13 +54,10 @@ void ObstacleGrid::obstaclesNear(const Eigen::Vector2d& p, double radius, std::v
   const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - radius - origin_.y()) / p_.cell)));
   const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + radius - origin_.x()) / p_.cell)));
   const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + radius - origin_.y()) / p_.cell)));
-  const float h = static_cast<float>(p_.obstacle_height);
   for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix) {
-      const Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
-      if (c.zmax - c.zmin > h)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix]))
         out.push_back(origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell));
-    }
 }
 
 }  // namespace explore

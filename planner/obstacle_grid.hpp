@@ -56,6 +56,7 @@ class ObstacleGrid {
     float zmax = -1e30f;
   };
   bool index(double x, double y, int& ix, int& iy) const;
+  bool isObstacle(const Cell& c) const { return c.zmax - c.zmin > p_.obstacle_height; }
 
   ObstacleGridParams p_;
   Eigen::Vector2d origin_;

@@ -1,6 +1,7 @@
 #include "planner/safety_filter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -11,7 +12,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEscapeHold = 0.5;  // s an escape motion is kept up once it starts
 }  // namespace
 
-SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body) : p_(params), body_(body) {}
+SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body)
+    : p_(params), body_(body), half_diag_(0.5 * std::hypot(body.length, body.width)) {}
 
 void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius) {
   cells_.clear();
@@ -78,7 +80,7 @@ double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const Veloc
   }
   // A cell farther than this from the box cannot set a gap below `floor`... nor any
   // gap the caller compares: it is at least reach - half_diag away from every pose.
-  const double reach = 0.5 * std::hypot(body_.length, body_.width) + std::max(floor, p_.clearance) + 0.5;
+  const double reach = half_diag_ + std::max(floor, p_.clearance) + 0.5;
   near.clear();
   for (const auto& cell : cells_)
     if (cell.x() >= lo.x() - reach && cell.x() <= hi.x() + reach && cell.y() >= lo.y() - reach &&
@@ -104,32 +106,34 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
     const double a = std::max(body_.max_accel, 1e-3);
     const double vmax = std::max({body_.max_speed, std::abs(speed_), std::abs(desired.forward)});
     const double reach = vmax * p_.hold_s + vmax * vmax / (2.0 * a) + p_.step_s * vmax;
-    const double half_diag = 0.5 * std::hypot(body_.length, body_.width);
-    gather(view, grid, p, half_diag + p_.clearance + reach + 0.25);
+    gather(view, grid, p, half_diag_ + p_.clearance + reach + 0.25);
     if (!cells_.empty()) {
       double now = kInf;
       for (const auto& c : cells_) now = std::min(now, distance(c, p, robot.yaw));
       // Already closer than the clearance (a narrow passage, or the view changed):
       // anything that does not bring the body closer still goes.
       const double need = std::min(p_.clearance, now - p_.tolerance);
-      std::vector<VelocityCommand> options{desired};
+      // At most six options, tried in order (fixed storage: this runs every physics step).
+      std::array<VelocityCommand, 6> options;
+      std::array<double, 6> margin{};
+      std::size_t n = 0;
+      options[n++] = desired;
       if (std::abs(desired.forward) > 1e-6) {
-        options.push_back({0.5 * desired.forward, desired.yaw_rate});
-        options.push_back({0.25 * desired.forward, desired.yaw_rate});
-        options.push_back({0.125 * desired.forward, desired.yaw_rate});
-        if (std::abs(desired.yaw_rate) > 1e-6) options.push_back({0.0, desired.yaw_rate});
+        options[n++] = {0.5 * desired.forward, desired.yaw_rate};
+        options[n++] = {0.25 * desired.forward, desired.yaw_rate};
+        options[n++] = {0.125 * desired.forward, desired.yaw_rate};
+        if (std::abs(desired.yaw_rate) > 1e-6) options[n++] = {0.0, desired.yaw_rate};
       }
       // Turning in place the other way round: where one corner would swing into a
       // wall, the other direction often clears it (the follower then keeps turning
       // that way once the heading error passes 180 deg).
-      if (std::abs(desired.yaw_rate) > 1e-6) options.push_back({0.0, -desired.yaw_rate});
-      std::vector<double> margin;
+      if (std::abs(desired.yaw_rate) > 1e-6) options[n++] = {0.0, -desired.yaw_rate};
       out = VelocityCommand{};
       forced_stop = true;
-      for (const VelocityCommand& c : options) {
-        margin.push_back(rollout(p, robot.yaw, c, std::min(need, p_.escape_min)));
-        if (margin.back() >= need) {
-          out = c;
+      for (std::size_t i = 0; i < n; ++i) {
+        margin[i] = rollout(p, robot.yaw, options[i], std::min(need, p_.escape_min));
+        if (margin[i] >= need) {
+          out = options[i];
           forced_stop = false;
           break;
         }
@@ -137,16 +141,17 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       // Held at a stop for escape_s although a motion is wanted (a passage narrower than
       // the clearance, or the view changed under the robot): the motion that keeps the
       // most clearance goes for a moment, if it stays escape_min clear of everything.
-      const auto best = std::max_element(margin.begin(), margin.end()) - margin.begin();
-      if (forced_stop && (stopped_for_ >= p_.escape_s || escape_left_ > 0.0) &&
-          margin[static_cast<std::size_t>(best)] >= p_.escape_min) {
-        if (escape_left_ <= 0.0) {
-          escape_left_ = kEscapeHold;
-          ++stats_.escapes;
+      if (forced_stop && (stopped_for_ >= p_.escape_s || escape_left_ > 0.0)) {
+        const auto best = static_cast<std::size_t>(std::max_element(margin.begin(), margin.begin() + n) - margin.begin());
+        if (margin[best] >= p_.escape_min) {
+          if (escape_left_ <= 0.0) {
+            escape_left_ = kEscapeHold;
+            ++stats_.escapes;
+          }
+          out = options[best];
+          forced_stop = false;
+          escape_left_ -= dt;
         }
-        out = options[static_cast<std::size_t>(best)];
-        forced_stop = false;
-        escape_left_ -= dt;
       } else if (!forced_stop) {
         escape_left_ = 0.0;
       }

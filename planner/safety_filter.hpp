@@ -78,7 +78,6 @@ class SafetyFilter {
   double clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius);
 
   const SafetyStats& stats() const { return stats_; }
-  double modelSpeed() const { return speed_; }
 
  private:
   // The minimum over the roll-out of the distance to the gathered cells; it stops
@@ -90,6 +89,7 @@ class SafetyFilter {
 
   SafetyParams p_;
   SafetyBody body_;
+  double half_diag_;                    // half the body's diagonal
   void gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius);
 
   double speed_ = 0.0;                  // modelled forward speed (m/s)
