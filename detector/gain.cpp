@@ -1,4 +1,5 @@
 #include "detector/gain.hpp"
+#include "detector/ray_dda.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -427,44 +428,20 @@ bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& 
   if (key_origin == key_end) return true;  // computeRayKeys: empty ray
   if (occupied(key_origin)) return false;
 
-  // OcTreeBaseImpl::computeRayKeys (octomap 1.9.7), initialisation.
-  const double resolution = tree.getResolution();
-  octomap::point3d direction = (end - origin);
-  const float length = (float)direction.norm();
-  direction /= length;
-  int step[3];
-  double tMax[3];
-  double tDelta[3];
+  RayDda r = startRayDda(tree, tree.getResolution(), origin, end, key_origin);
   octomap::OcTreeKey current_key = key_origin;
-  for (unsigned int i = 0; i < 3; ++i) {
-    if (direction(i) > 0.0)
-      step[i] = 1;
-    else if (direction(i) < 0.0)
-      step[i] = -1;
-    else
-      step[i] = 0;
-    if (step[i] != 0) {
-      double voxelBorder = tree.keyToCoord(current_key[i]);
-      voxelBorder += (float)(step[i] * resolution * 0.5);
-      tMax[i] = (voxelBorder - origin(i)) / direction(i);
-      tDelta[i] = resolution / std::fabs(direction(i));
-    } else {
-      tMax[i] = std::numeric_limits<double>::max();
-      tDelta[i] = std::numeric_limits<double>::max();
-    }
-  }
   // Incremental phase: every key computeRayKeys would add, checked on the way.
   while (true) {
     unsigned int dim;
-    if (tMax[0] < tMax[1])
-      dim = tMax[0] < tMax[2] ? 0 : 2;
+    if (r.tMax[0] < r.tMax[1])
+      dim = r.tMax[0] < r.tMax[2] ? 0 : 2;
     else
-      dim = tMax[1] < tMax[2] ? 1 : 2;
-    current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + step[dim]);
-    tMax[dim] += tDelta[dim];
+      dim = r.tMax[1] < r.tMax[2] ? 1 : 2;
+    current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + r.step[dim]);
+    r.tMax[dim] += r.tDelta[dim];
     if (current_key == key_end) return true;
-    const double dist_from_origin = std::min(std::min(tMax[0], tMax[1]), tMax[2]);
-    if (dist_from_origin > length) return true;
+    const double dist_from_origin = std::min(std::min(r.tMax[0], r.tMax[1]), r.tMax[2]);
+    if (dist_from_origin > r.length) return true;
     if (occupied(current_key)) return false;
   }
 }

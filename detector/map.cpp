@@ -1,4 +1,5 @@
 #include "detector/map.hpp"
+#include "detector/ray_dda.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -161,32 +162,13 @@ bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::po
     }
   };
   mark(key_origin);
-  octomap::point3d direction = (end - origin);
-  const float length = (float)direction.norm();
-  direction /= length;
-  int step[3];
-  double tMax[3];
-  double tDelta[3];
+  const RayDda r = startRayDda(t, resolution, origin, end, key_origin);
+  const float length = r.length;
+  const int* step = r.step;
+  const double* tDelta = r.tDelta;
   long lim[3];  // relative coordinate at which the cube is left
-  octomap::OcTreeKey current_key = key_origin;
-  for (unsigned int i = 0; i < 3; ++i) {
-    if (direction(i) > 0.0)
-      step[i] = 1;
-    else if (direction(i) < 0.0)
-      step[i] = -1;
-    else
-      step[i] = 0;
-    if (step[i] != 0) {
-      double voxelBorder = t.keyToCoord(current_key[i]);
-      voxelBorder += (float)(step[i] * resolution * 0.5);
-      tMax[i] = (voxelBorder - origin(i)) / direction(i);
-      tDelta[i] = resolution / std::fabs(direction(i));
-    } else {
-      tMax[i] = std::numeric_limits<double>::max();
-      tDelta[i] = std::numeric_limits<double>::max();
-    }
-    lim[i] = step[i] > 0 ? n : -1;
-  }
+  for (int i = 0; i < 3; ++i) lim[i] = step[i] > 0 ? n : -1;
+  const octomap::OcTreeKey& current_key = key_origin;
   // Keys packed 16 bits per axis, so that a step is one add and the end test one compare.
   auto pack = [](const octomap::OcTreeKey& k) {
     return (std::uint64_t(k[0]) << 32) | (std::uint64_t(k[1]) << 16) | std::uint64_t(k[2]);
@@ -200,7 +182,7 @@ bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::po
     didx[i] = step[i] * stride[i];
   }
   // The loop of computeRayKeys with the three axes unrolled into registers.
-  double t0 = tMax[0], t1 = tMax[1], t2 = tMax[2];
+  double t0 = r.tMax[0], t1 = r.tMax[1], t2 = r.tMax[2];
   long r0 = rel[0], r1 = rel[1], r2 = rel[2];
   while (true) {
     // Same choice as "if (t0 < t1) dim = t0 < t2 ? 0 : 2; else dim = t1 < t2 ? 1 : 2;".
