@@ -11,6 +11,8 @@
 // kd-tree's. Exact; at equal distance (duplicate points) the smaller index wins.
 // KdTree3 (the nanoflann kd-tree plus a linear tail it replaced) stays for the
 // benchmark comparison.
+#include "detector/types.hpp"
+
 #include <Eigen/Core>
 #include <nanoflann.hpp>
 
@@ -98,12 +100,6 @@ class KdTree3 {
   std::size_t indexed_ = 0;
 };
 
-
-// floor(v) as a long without the libm call (the same value for |v| < 2^62).
-inline long floorToLong(double v) {
-  const long i = static_cast<long>(v);
-  return i - static_cast<long>(v < static_cast<double>(i));
-}
 
 class NearestGrid3 {
  public:

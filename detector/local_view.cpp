@@ -61,12 +61,9 @@ Eigen::Vector2d LocalView::cellCentre(int ix, int iy) const {
 }
 
 bool LocalView::index(double x, double y, int& ix, int& iy) const {
-  // Same discretisation as octomap::OcTreeBaseImpl::coordToKey (floor without the libm
-  // call: the same value for |f x| < 2^62).
-  const double fx = inv_cell_ * x, fy = inv_cell_ * y;
-  long kx = long(fx), ky = long(fy);
-  kx -= long(fx < double(kx)) + kx0_;
-  ky -= long(fy < double(ky)) + ky0_;
+  // Same discretisation as octomap::OcTreeBaseImpl::coordToKey.
+  const long kx = floorToLong(inv_cell_ * x) - kx0_;
+  const long ky = floorToLong(inv_cell_ * y) - ky0_;
   if (kx < 0 || ky < 0 || kx >= nx_ || ky >= ny_) return false;
   ix = int(kx);
   iy = int(ky);

@@ -8,13 +8,13 @@ namespace explore {
 void RrtTree::clear() {
   nodes_.clear();
   parents_.clear();
-  kd_.clear();
+  nearest_.clear();
 }
 
 int RrtTree::add(const Eigen::Vector3d& p, int parent) {
   nodes_.push_back(p);
   parents_.push_back(parent);
-  return kd_.add(p);
+  return nearest_.add(p);
 }
 
 std::optional<Eigen::Vector2d> steer(const Eigen::Vector3d& from, const Eigen::Vector2d& sample,

@@ -18,11 +18,11 @@ namespace explore {
 class RrtTree {
  public:
   // grid_cell: bucket side of the nearest-neighbour grid (speed only, never the result).
-  explicit RrtTree(double grid_cell = 2.0) : kd_(grid_cell) {}
+  explicit RrtTree(double grid_cell = 2.0) : nearest_(grid_cell) {}
   void clear();
   int add(const Eigen::Vector3d& p, int parent);
   // Nearest node (3D Euclidean), -1 when empty.
-  int nearest(const Eigen::Vector3d& q) const { return kd_.nearest(q); }
+  int nearest(const Eigen::Vector3d& q) const { return nearest_.nearest(q); }
   std::size_t size() const { return nodes_.size(); }
   bool empty() const { return nodes_.empty(); }
   const Eigen::Vector3d& node(int i) const { return nodes_[static_cast<std::size_t>(i)]; }
@@ -33,7 +33,7 @@ class RrtTree {
  private:
   std::vector<Eigen::Vector3d> nodes_;
   std::vector<int> parents_;
-  NearestGrid3 kd_;
+  NearestGrid3 nearest_;
 };
 
 // DSVP's steer: move in x,y from `from` towards `sample`; nullopt when the sample

@@ -67,4 +67,11 @@ struct Rect {
   }
 };
 
+// floor(v) as a long without the libm call (the same value for |v| < 2^62): cell
+// indices in the detectors' hot loops.
+inline long floorToLong(double v) {
+  const long i = static_cast<long>(v);
+  return i - static_cast<long>(v < static_cast<double>(i));
+}
+
 }  // namespace explore
