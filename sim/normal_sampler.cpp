@@ -54,31 +54,25 @@ double NormalSampler::uniform() { return (static_cast<double>(next() >> 11) + 0.
 
 double NormalSampler::operator()() {
   const Tables& t = tables();
-  const std::int64_t hz = static_cast<std::int32_t>(next() >> 32);
-  const int iz = static_cast<int>(hz & (kLayers - 1));
-  if (std::llabs(hz) < t.k[static_cast<std::size_t>(iz)]) return static_cast<double>(hz) * t.w[static_cast<std::size_t>(iz)];
-  return tail(hz, iz);
+  for (;;) {
+    const std::int64_t hz = static_cast<std::int32_t>(next() >> 32);
+    const auto i = static_cast<std::size_t>(hz & (kLayers - 1));
+    const double x = static_cast<double>(hz) * t.w[i];
+    if (std::llabs(hz) < t.k[i]) return x;  // inside layer i's rectangle: 98.8% of draws
+    // The rare cases: the tail beyond kR (Marsaglia's exponential rejection), or a
+    // wedge between the layer's rectangle and the density; rejected: draw again.
+    if (i == 0) return tail(hz > 0);
+    if (t.f[i] + uniform() * (t.f[i - 1] - t.f[i]) < std::exp(-0.5 * x * x)) return x;
+  }
 }
 
-// The rare case: a wedge between a layer's rectangle and the density, or the tail.
-double NormalSampler::tail(std::int64_t hz, int iz) {
-  const Tables& t = tables();
-  for (;;) {
-    const auto i = static_cast<std::size_t>(iz);
-    const double x = static_cast<double>(hz) * t.w[i];
-    if (iz == 0) {  // beyond kR: Marsaglia's exponential-rejection tail
-      double xt, y;
-      do {
-        xt = -std::log(uniform()) / kR;
-        y = -std::log(uniform());
-      } while (y + y < xt * xt);
-      return hz > 0 ? kR + xt : -kR - xt;
-    }
-    if (t.f[i] + uniform() * (t.f[i - 1] - t.f[i]) < std::exp(-0.5 * x * x)) return x;
-    hz = static_cast<std::int32_t>(next() >> 32);
-    iz = static_cast<int>(hz & (kLayers - 1));
-    if (std::llabs(hz) < t.k[static_cast<std::size_t>(iz)]) return static_cast<double>(hz) * t.w[static_cast<std::size_t>(iz)];
-  }
+double NormalSampler::tail(bool positive) {
+  double xt, y;
+  do {
+    xt = -std::log(uniform()) / kR;
+    y = -std::log(uniform());
+  } while (y + y < xt * xt);
+  return positive ? kR + xt : -kR - xt;
 }
 
 }  // namespace explore

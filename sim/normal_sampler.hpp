@@ -17,7 +17,7 @@ class NormalSampler {
  private:
   std::uint64_t next();  // splitmix64
   double uniform();      // (0, 1)
-  double tail(std::int64_t hz, int iz);
+  double tail(bool positive);  // beyond the base layer
   std::uint64_t state_;
 };
 
