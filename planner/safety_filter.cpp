@@ -37,8 +37,11 @@ void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const
       }
 }
 
-double SafetyFilter::distance(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double yaw) const {
-  return gap(cell, p, std::cos(yaw), std::sin(yaw));
+double SafetyFilter::nearestGap(const Eigen::Vector2d& p, double yaw) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  double best = kInf;
+  for (const auto& cell : cells_) best = std::min(best, gap(cell, p, c, s));
+  return best;
 }
 
 double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {
@@ -51,9 +54,7 @@ double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, 
 
 double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius) {
   gather(view, grid, robot.position.head<2>(), radius);
-  double best = kInf;
-  for (const auto& c : cells_) best = std::min(best, distance(c, robot.position.head<2>(), robot.yaw));
-  return best;
+  return nearestGap(robot.position.head<2>(), robot.yaw);
 }
 
 double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const VelocityCommand& c, double floor) const {
@@ -108,8 +109,7 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
     const double reach = vmax * p_.hold_s + vmax * vmax / (2.0 * a) + p_.step_s * vmax;
     gather(view, grid, p, half_diag_ + p_.clearance + reach + 0.25);
     if (!cells_.empty()) {
-      double now = kInf;
-      for (const auto& c : cells_) now = std::min(now, distance(c, p, robot.yaw));
+      const double now = nearestGap(p, robot.yaw);
       // Already closer than the clearance (a narrow passage, or the view changed):
       // anything that does not bring the body closer still goes.
       const double need = std::min(p_.clearance, now - p_.tolerance);

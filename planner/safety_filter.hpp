@@ -83,8 +83,9 @@ class SafetyFilter {
   // The minimum over the roll-out of the distance to the gathered cells; it stops
   // early (returning a value below `floor`) once the minimum falls below floor.
   double rollout(const Eigen::Vector2d& p, double yaw, const VelocityCommand& c, double floor) const;
-  // Gap between the square cell (x, y, half size) and the body at p, yaw.
-  double distance(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double yaw) const;
+  // Smallest gap over cells_ to the body at p, yaw.
+  double nearestGap(const Eigen::Vector2d& p, double yaw) const;
+  // Gap between the square cell (x, y, half size) and the body at p, heading (cos, sin).
   double gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
 
   SafetyParams p_;
