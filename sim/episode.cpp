@@ -251,7 +251,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
 
   // The simulated robot. The physics step is the tick; the LiDAR and the
   // planning cycle fire every fixed number of ticks (integer counts: no drift).
-  RayScene scene(world.mesh);
+  RayScene scene(world);  // upright cylinders as exact prisms: the fast path for forests
   Lidar lidar(scene, config.lidar, deriveSeed(options.seed, kLidarSeedStream));
   Vehicle vehicle(world.mesh, world.start, config.vehicle);
   OccupancyMap map(config.map);

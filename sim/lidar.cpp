@@ -1,6 +1,8 @@
 // Embree-raycast spinning LiDAR (see lidar.hpp).
 #include "sim/lidar.hpp"
 
+#include "sim/prism_field.hpp"
+
 #include <embree3/rtcore.h>
 #include <pmmintrin.h>
 #include <xmmintrin.h>
@@ -32,6 +34,7 @@ constexpr int kPacket = 16;
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  mutable PrismField prisms;  // mutable: a fan's binning scratch
   // Released here, so that a constructor that throws leaks nothing.
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -39,7 +42,37 @@ struct RayScene::Impl {
   }
 };
 
-RayScene::RayScene(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+namespace {
+
+// The upright cylinders of a world, and its mesh without their triangles.
+TriangleMesh withoutPrisms(const World& world, std::vector<UprightPrism>& prisms) {
+  TriangleMesh rest;
+  rest.vertices = world.mesh.vertices;
+  std::size_t next = 0;  // first triangle not yet copied
+  for (const WorldItem& item : world.items) {
+    if (!item.upright_prism) continue;
+    rest.triangles.insert(rest.triangles.end(), world.mesh.triangles.begin() + next,
+                          world.mesh.triangles.begin() + item.first_triangle);
+    next = item.first_triangle + item.triangle_count;
+    prisms.push_back(item.prism);
+  }
+  rest.triangles.insert(rest.triangles.end(), world.mesh.triangles.begin() + next, world.mesh.triangles.end());
+  return rest;
+}
+
+}  // namespace
+
+RayScene::RayScene(const World& world) {
+  std::vector<UprightPrism> prisms;
+  const TriangleMesh rest = withoutPrisms(world, prisms);
+  build(rest);
+  impl_->prisms = PrismField(prisms);
+}
+
+RayScene::RayScene(const TriangleMesh& mesh) { build(mesh); }
+
+void RayScene::build(const TriangleMesh& mesh) {
+  impl_ = std::make_unique<Impl>();
   enableFlushToZero();
   // The scene is built once and traced millions of times: high-quality BVH.
   impl_->device = rtcNewDevice(nullptr);
@@ -104,7 +137,8 @@ float RayScene::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, 
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &ctx, &rh);
-  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInf : rh.ray.tfar;
+  const float t = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInf : rh.ray.tfar;
+  return impl_->prisms.empty() ? t : std::min(t, impl_->prisms.cast(origin, dir, tnear, std::min(t, tfar)));
 }
 
 namespace {
@@ -156,12 +190,16 @@ void RayScene::castMany(const Eigen::Vector3f* origins, const Eigen::Vector3f* d
                         float tnear, float tfar, float* out) const {
   tracePackets(impl_->scene, [origins](int i) -> const Eigen::Vector3f& { return origins[i]; }, dirs,
                n, tnear, tfar, out);
+  if (impl_->prisms.empty()) return;
+  for (int i = 0; i < n; ++i)
+    out[i] = std::min(out[i], impl_->prisms.cast(origins[i], dirs[i], tnear, std::min(out[i], tfar)));
 }
 
 void RayScene::castMany(const Eigen::Vector3f& origin, const Eigen::Vector3f* dirs, int n, float tnear,
                         float tfar, float* out) const {
   tracePackets(impl_->scene, [&origin](int) -> const Eigen::Vector3f& { return origin; }, dirs, n,
                tnear, tfar, out);
+  impl_->prisms.castFan(origin, dirs, n, tnear, tfar, out);
 }
 
 // ---------------------------------------------------------------------------
@@ -205,9 +243,11 @@ Lidar::Lidar(const RayScene& scene, const LidarParams& params, std::uint64_t see
                                      .cast<float>();
     }
   }
-  // Trace order: tiles of (up to) 4 channels x 4 azimuths, so that the 16 rays of a
-  // packet are angular neighbours (coherent traversal).
-  const int tc = std::min(channels_, 4);
+  // Trace order: tiles of (up to) 2 channels x 8 azimuths, so that the 16 rays of a
+  // packet are angular neighbours (coherent traversal). Rays of one channel meet the ground
+  // at similar distances: against 4 x 4 tiles, 2 x 8 traced the garage 12% and the forest's
+  // ground 19% faster, the corridor 2.5% slower.
+  const int tc = std::min(channels_, 2);
   const int ta = std::max(1, kPacket / tc);
   order_.reserve(n);
   for (int a0 = 0; a0 < na; a0 += ta)
@@ -216,6 +256,8 @@ Lidar::Lidar(const RayScene& scene, const LidarParams& params, std::uint64_t see
         for (int c = c0; c < std::min(channels_, c0 + tc); ++c) order_.push_back(a * channels_ + c);
   trace_dirs_.resize(n);
   trace_dist_.resize(n);
+  ray_dirs_.resize(n);
+  ray_dist_.resize(n);
 }
 
 std::vector<double> Lidar::verticalAnglesDeg() const { return lidarVerticalAnglesDeg(params_); }
@@ -240,10 +282,15 @@ void Lidar::scan(const Pose& sensor_pose, double time_s, Scan& s) {
   s.rays.resize(n);
   const float sigma = static_cast<float>(params_.noise_sigma);
   const bool noisy = params_.noise_sigma > 0.0;
-  // Noise is drawn in trace order: deterministic for a given seed and scan sequence.
+  // Back to ray order first, so that the noise is drawn in ray order: results then do not
+  // depend on the trace order, which is a speed detail.
   for (int k = 0; k < n; ++k) {
-    ScanRay& r = s.rays[order_[k]];
-    const float d = trace_dist_[k];
+    ray_dist_[order_[k]] = trace_dist_[k];
+    ray_dirs_[order_[k]] = trace_dirs_[k];
+  }
+  for (int i = 0; i < n; ++i) {
+    ScanRay& r = s.rays[i];
+    const float d = ray_dist_[i];
     r.hit = d < kInf;
     if (r.hit) {
       const float range = noisy ? d + sigma * static_cast<float>(noise_()) : d;
@@ -251,8 +298,8 @@ void Lidar::scan(const Pose& sensor_pose, double time_s, Scan& s) {
     } else {
       r.range = tmax;
     }
-    r.p_sensor = dirs_[order_[k]] * r.range;
-    r.p_world = o + trace_dirs_[k] * r.range;
+    r.p_sensor = dirs_[i] * r.range;
+    r.p_world = o + ray_dirs_[i] * r.range;
   }
 }
 

@@ -35,10 +35,13 @@ struct LidarParams {
   }
 };
 
-// Embree scene of a triangle mesh; thread-compatible for queries (const).
+// What rays see: an Embree scene of triangles, plus (when built from a World) its upright
+// cylinders as exact prisms (sim/prism_field.hpp) instead of their triangles. Both give the
+// same distances (tests/sim/test_prism_field.cpp). Not thread-safe: fans reuse scratch.
 class RayScene {
  public:
   explicit RayScene(const TriangleMesh& mesh);
+  explicit RayScene(const World& world);
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
@@ -49,11 +52,12 @@ class RayScene {
   // Traced in packets of 16 consecutive rays: order them so that neighbours are close.
   void castMany(const Eigen::Vector3f* origins, const Eigen::Vector3f* dirs, int n, float tnear,
                 float tfar, float* out) const;
-  // Same, all rays from one origin (a LiDAR fan).
+  // Same, all rays from one origin (a LiDAR fan): the fast path for prisms.
   void castMany(const Eigen::Vector3f& origin, const Eigen::Vector3f* dirs, int n, float tnear,
                 float tfar, float* out) const;
 
  private:
+  void build(const TriangleMesh& mesh);  // the Embree part
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -82,6 +86,8 @@ class Lidar {
   std::vector<int> order_;              // trace order -> ray index (coherent 16-ray tiles)
   std::vector<Eigen::Vector3f> trace_dirs_;  // world-frame directions in trace order (scratch)
   std::vector<float> trace_dist_;            // hit distances in trace order (scratch)
+  std::vector<Eigen::Vector3f> ray_dirs_;    // the same two in rays[] order (scratch)
+  std::vector<float> ray_dist_;
 };
 
 }  // namespace explore

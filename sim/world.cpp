@@ -200,6 +200,8 @@ class Reader {
   std::string type_;
 };
 
+constexpr int kDefaultCylinderSegments = 16;
+
 const std::set<std::string> kCommonItemKeys = {"type", "tag", "position", "yaw_deg", "pitch_deg", "roll_deg",
                                                "ground_relative"};
 const std::set<std::string> kTypes = {"box", "cylinder", "ramp", "slab", "heightfield", "mesh"};
@@ -240,7 +242,7 @@ TriangleMesh tessellateItem(const Reader& r, const YAML::Node& it, const std::st
   if (type == "cylinder") {
     const double radius = r.positive(r.require(it, "radius", ""), "radius");
     const double height = r.positive(r.require(it, "height", ""), "height");
-    const int segments = it["segments"] ? r.integer(it["segments"], "segments", 3, 256) : 16;
+    const int segments = it["segments"] ? r.integer(it["segments"], "segments", 3, 256) : kDefaultCylinderSegments;
     return tess::cylinder(radius, height, segments);
   }
   if (type == "ramp") {
@@ -464,6 +466,15 @@ World loadWorld(const std::string& name_or_path) {
       position.z() += g->z;
     }
     tess::placeMesh(m, place.rotation(), position, scale);
+    if (type == "cylinder" && place.pitch == 0.0 && place.roll == 0.0) {
+      // The same numbers tessellateItem used (already validated there).
+      info.upright_prism = true;
+      info.prism.base = position;
+      info.prism.radius = it["radius"].as<double>();
+      info.prism.height = it["height"].as<double>();
+      info.prism.segments = it["segments"] ? static_cast<int>(it["segments"].as<double>()) : kDefaultCylinderSegments;
+      info.prism.yaw = place.yaw;
+    }
     for (const auto& v : m.vertices)
       if (!v.allFinite()) r.fail(type == "mesh" ? "file" : "position", "geometry has non-finite vertices");
     info.first_triangle = w.mesh.triangles.size();

@@ -19,6 +19,17 @@ struct TriangleMesh {
   Eigen::AlignedBox3d bounds() const;
 };
 
+// A cylinder item standing upright (no pitch, no roll): a prism with a vertical axis whose
+// cross-section is the regular polygon it is tessellated into. The LiDAR intersects these
+// analytically (sim/prism_field.hpp) instead of through their triangles.
+struct UprightPrism {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // centre of the bottom face
+  double radius = 0;   // circumradius: the distance of the polygon's corners from the axis
+  double height = 0;
+  int segments = 0;    // corners of the polygon
+  double yaw = 0;      // rad: corner 0 is at this angle from +x
+};
+
 // One geometry item of the world file, as placed (for tools, tests and reports).
 struct WorldItem {
   int index = 0;                   // position in the file's `items` list (0-based)
@@ -27,6 +38,8 @@ struct WorldItem {
   std::size_t first_triangle = 0;  // its triangles in World::mesh
   std::size_t triangle_count = 0;
   Eigen::AlignedBox3d bounds;
+  bool upright_prism = false;      // an upright cylinder: `prism` describes its triangles exactly
+  UprightPrism prism;
 };
 
 struct World {

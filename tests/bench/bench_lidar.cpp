@@ -83,15 +83,16 @@ void BM_BuildScene(benchmark::State& state) {
 }
 
 // The real worlds: sensor poses every 0.2 s (the LiDAR's 5 Hz) along a 60 s drive
-// of the reactive walker from the world's start.
-Fixture& world(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<Fixture>> cache;
-  auto& f = cache[name];
+// of the reactive walker from the world's start. The scene is the episode's (upright
+// cylinders as prisms), or with `triangles` every item through Embree's triangles.
+Fixture& world(const std::string& name, bool triangles = false) {
+  static std::map<std::pair<std::string, bool>, std::unique_ptr<Fixture>> cache;
+  auto& f = cache[{name, triangles}];
   if (!f) {
     f = std::make_unique<Fixture>();
     const World w = bench::loadBenchWorld(name);
     f->mesh = w.mesh;
-    f->scene = std::make_unique<RayScene>(f->mesh);
+    f->scene = triangles ? std::make_unique<RayScene>(f->mesh) : std::make_unique<RayScene>(w);
     Vehicle v(w.mesh, w.start, VehicleParams{});
     bench::Walker walker;
     for (int s = 0; s < 60; ++s) {
@@ -105,8 +106,9 @@ Fixture& world(const std::string& name) {
   return *f;
 }
 
-void BM_WorldScan(benchmark::State& state, const std::string& name, double sigma = LidarParams{}.noise_sigma) {
-  Fixture& f = world(name);
+void BM_WorldScan(benchmark::State& state, const std::string& name, double sigma = LidarParams{}.noise_sigma,
+                  bool triangles = false) {
+  Fixture& f = world(name, triangles);
   LidarParams params;
   params.noise_sigma = sigma;
   Lidar lidar(*f.scene, params, 1);
@@ -128,6 +130,9 @@ BENCHMARK_CAPTURE(BM_WorldScan, forest, std::string("forest"))->Unit(benchmark::
 BENCHMARK_CAPTURE(BM_WorldScan, garage, std::string("garage"))->Unit(benchmark::kMicrosecond);
 // Without range noise: the cost of the Gaussian draws.
 BENCHMARK_CAPTURE(BM_WorldScan, forest_noiseless, std::string("forest"), 0.0)->Unit(benchmark::kMicrosecond);
+// The trees' triangles through Embree instead of the prism field: the prisms' speed-up.
+BENCHMARK_CAPTURE(BM_WorldScan, forest_triangles, std::string("forest"), LidarParams{}.noise_sigma, true)
+    ->Unit(benchmark::kMicrosecond);
 
 // 0 = corridor, 1 = forest, 2 = garage (procedural stand-ins).
 BENCHMARK(BM_Scan)->ArgName("synthetic_corridor0_forest1_garage2")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
