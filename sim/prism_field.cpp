@@ -62,7 +62,12 @@ PrismField::PrismField(const std::vector<UprightPrism>& prisms) {
   }
 }
 
-// Slabs: the z range, and one half-plane per face (Cyrus-Beck). A ray that starts inside
+// The circumscribed circle first: a line meets the polygon only inside it, and it enters
+// the polygon through the face whose arc holds its circle entry (the line crosses that arc's
+// circular segment first), and leaves through the face of its circle exit. Taking each
+// face's neighbours too keeps this exact when a crossing is at a corner: every front face
+// bounds the entry from below and every back face bounds the exit from above (Cyrus-Beck),
+// and a line that misses the polygon gets an entry or exit outside the circle. Then the z
 // reports where it leaves, like a ray from inside a closed triangle mesh.
 float PrismField::hitPrism(const Prism& p, float ox, float oy, float oz, float dx, float dy, float dz,
                            float tnear, float tfar) const {
@@ -114,23 +119,24 @@ float PrismField::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float
 
 // Bins the prisms by the azimuths their footprints cover from `o`, each bin's list nearest
 // first. A prism whose circumscribed circle holds the origin's vertical goes to always_.
-void PrismField::bin(const Eigen::Vector3f& o) {
+void PrismField::bin(const Eigen::Vector3f& o, float tfar) {
   const int n = static_cast<int>(prisms_.size());
   key_.resize(n);
   first_bin_.resize(n);
   last_bin_.resize(n);
-  order_.clear();
   always_.clear();
   for (int i = 0; i < n; ++i) {
     const Prism& p = prisms_[i];
     const float dx = p.cx - o.x(), dy = p.cy - o.y();
     const float d = std::sqrt(dx * dx + dy * dy);
     const float r = p.radius * (1 + kRelMargin) + kAbsMargin;
+    key_[i] = d - r;
+    first_bin_[i] = -1;  // not binned
     if (d <= 2 * r) {  // near enough that the tangent construction loses precision
       always_.push_back(i);
       continue;
     }
-    key_[i] = d - r;
+    if (key_[i] > tfar) continue;  // out of reach
     // Directions of the two tangents from the origin to the circle: the centre direction
     // turned by -/+ asin(r / d).
     const float s = r / d, co = std::sqrt(1 - s * s), ux = dx / d, uy = dy / d;
@@ -139,11 +145,25 @@ void PrismField::bin(const Eigen::Vector3f& o) {
     // A hundredth of a bin of slack against rounding at bin edges.
     first_bin_[i] = binOf(lo - 0.01f * 4.0f / kBins);
     last_bin_[i] = binOf(hi + 0.01f * 4.0f / kBins);
-    order_.push_back(i);
   }
-  // Nearest first; ties by index, so the order is unique.
-  std::sort(order_.begin(), order_.end(),
-            [this](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); });
+  // Nearest first, ties by index: a unique order, whatever order_ held before. Consecutive
+  // fans of a moving sensor are nearly in the same order, so insertion sort from the last
+  // one is linear; a jump (many moves) falls back to std::sort.
+  if (static_cast<int>(order_.size()) != n) {
+    order_.resize(n);
+    for (int i = 0; i < n; ++i) order_[i] = i;
+  }
+  const auto before = [this](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); };
+  long moves = 0;
+  const long budget = 8L * n;
+  for (int i = 1; i < n && moves <= budget; ++i) {
+    const int v = order_[i];
+    int j = i;
+    for (; j > 0 && before(v, order_[j - 1]); --j) order_[j] = order_[j - 1];
+    order_[j] = v;
+    moves += i - j;
+  }
+  if (moves > budget) std::sort(order_.begin(), order_.end(), before);
 
   auto forBins = [](int b0, int b1, auto&& f) {
     if (b0 <= b1) {
@@ -154,11 +174,13 @@ void PrismField::bin(const Eigen::Vector3f& o) {
     }
   };
   bin_start_.assign(kBins + 1, 0);
-  for (int i : order_) forBins(first_bin_[i], last_bin_[i], [this](int b) { ++bin_start_[b + 1]; });
+  for (int i : order_)
+    if (first_bin_[i] >= 0) forBins(first_bin_[i], last_bin_[i], [this](int b) { ++bin_start_[b + 1]; });
   for (int b = 0; b < kBins; ++b) bin_start_[b + 1] += bin_start_[b];
   candidates_.resize(bin_start_[kBins]);
   bin_fill_.assign(bin_start_.begin(), bin_start_.end() - 1);
   for (int i : order_) {
+    if (first_bin_[i] < 0) continue;
     const Prism& p = prisms_[i];
     const float r = p.radius * (1 + kRelMargin) + kAbsMargin;
     const Candidate c{key_[i], key_[i] + 2 * r, p.z0 - o.z(), p.z1 - o.z(), i};
@@ -169,7 +191,7 @@ void PrismField::bin(const Eigen::Vector3f& o) {
 void PrismField::castFan(const Eigen::Vector3f& o, const Eigen::Vector3f* dirs, int n, float tnear, float tfar,
                          float* dist) {
   if (prisms_.empty() || n <= 0) return;
-  bin(o);
+  bin(o, tfar);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f& d = dirs[i];
     float best = std::min(dist[i], tfar);

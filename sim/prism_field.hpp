@@ -53,14 +53,16 @@ class PrismField {
 
   float hitPrism(const Prism& p, float ox, float oy, float oz, float dx, float dy, float dz, float tnear,
                  float tfar) const;
-  void bin(const Eigen::Vector3f& origin);
+  void bin(const Eigen::Vector3f& origin, float tfar);
 
   std::vector<Prism> prisms_;
   std::vector<float> nx_, ny_;  // outward face normals (x, y), per distinct polygon
 
   // castFan scratch, rebuilt per fan.
   std::vector<float> key_;
-  std::vector<int> first_bin_, last_bin_, order_, always_;
+  std::vector<int> first_bin_, last_bin_;  // per prism; first_bin_ -1: not binned
+  std::vector<int> order_;                 // all prisms, nearest first (kept between fans)
+  std::vector<int> always_;                // prisms tested by every ray
   std::vector<int> bin_start_, bin_fill_;
   std::vector<Candidate> candidates_;
 };

@@ -104,6 +104,18 @@ TEST(PrismField, EqualsEmbreeOnTheTriangles) {
     hits += !std::isinf(ref);
   }
   EXPECT_GT(hits, 3000);  // the case is not vacuous
+  // Rays aimed just inside the corners (a ray that only touches a corner may go either
+  // way): there the face a ray enters by is the hardest to tell.
+  for (const UprightPrism& p : ps)
+    for (int k = 0; k < p.segments; ++k) {
+      const double a = p.yaw + 2 * M_PI * k / p.segments, r = 0.995 * p.radius;
+      const Eigen::Vector3f corner =
+          (p.base + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), p.height * u(rng))).cast<float>();
+      const Eigen::Vector3f o = corner + Eigen::Vector3f(10 * (u(rng) - 0.5), 10 * (u(rng) - 0.5), u(rng) - 0.5);
+      const Eigen::Vector3f d = (corner - o).normalized();
+      ASSERT_TRUE(sameDistance(field.cast(o, d, 0.05f, 60.0f), embree.cast(o, d, 0.05f, 60.0f)))
+          << "corner " << k << " of a " << p.segments << "-gon";
+    }
 }
 
 // A fan from one origin: binned by azimuth, the same answers as testing every prism - from
@@ -118,6 +130,8 @@ TEST(PrismField, FanEqualsTestingEveryPrism) {
   PrismField field(ps);
   std::vector<Eigen::Vector3f> origins = {{0.1f, 0.2f, 1}, {-30, 12, 0.75f}};
   origins.push_back(Eigen::Vector3f(ps[0].base.x() + ps[0].radius * 1.2, ps[0].base.y(), 1));  // touching distance
+  // A drive: consecutive fans 0.4 m apart (the sort then starts from the last fan's order).
+  for (int k = 0; k < 6; ++k) origins.push_back(Eigen::Vector3f(5 + 0.4f * k, -3 + 0.1f * k, 0.75f));
   int hits = 0;
   for (const Eigen::Vector3f& o : origins) {
     std::vector<Eigen::Vector3f> dirs;
