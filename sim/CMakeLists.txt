@@ -8,3 +8,6 @@ target_link_libraries(explore_sim
   PRIVATE embree PkgConfig::BULLET PkgConfig::OSMESA assimp::assimp yaml-cpp Threads::Threads)
 target_include_directories(explore_sim SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(explore_sim PRIVATE EXPLORE_DEFAULT_ROOT="${PROJECT_SOURCE_DIR}")
+# The prism field's per-ray and per-prism loops vectorise only without errno from sqrt and
+# without trapping float compares; neither is used, and results stay IEEE (no reassociation).
+set_source_files_properties(prism_field.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -19,6 +19,8 @@ constexpr int kBins = 1024;
 // Margins that keep the binning and culling conservative under float rounding.
 constexpr float kRelMargin = 1e-5f;
 constexpr float kAbsMargin = 1e-4f;  // m
+// Rays with less horizontal component than this test every prism.
+constexpr float kVertical = 1e-6f;
 
 // Monotonic stand-in for atan2(y, x) in [0, 4): cheaper, and enough to bin directions.
 inline float pseudoAngle(float x, float y) {
@@ -124,27 +126,36 @@ void PrismField::bin(const Eigen::Vector3f& o, float tfar) {
   key_.resize(n);
   first_bin_.resize(n);
   last_bin_.resize(n);
-  always_.clear();
+  // Distances and tangent bins of all prisms in one loop (vectorised), then the exceptions.
   for (int i = 0; i < n; ++i) {
     const Prism& p = prisms_[i];
     const float dx = p.cx - o.x(), dy = p.cy - o.y();
     const float d = std::sqrt(dx * dx + dy * dy);
     const float r = p.radius * (1 + kRelMargin) + kAbsMargin;
     key_[i] = d - r;
-    first_bin_[i] = -1;  // not binned
-    if (d <= 2 * r) {  // near enough that the tangent construction loses precision
-      always_.push_back(i);
-      continue;
-    }
-    if (key_[i] > tfar) continue;  // out of reach
     // Directions of the two tangents from the origin to the circle: the centre direction
-    // turned by -/+ asin(r / d).
-    const float s = r / d, co = std::sqrt(1 - s * s), ux = dx / d, uy = dy / d;
-    const float lo = pseudoAngle(ux * co + uy * s, uy * co - ux * s);
-    const float hi = pseudoAngle(ux * co - uy * s, uy * co + ux * s);
+    // turned by -/+ asin(r / d). (Meaningless when d <= 2 r: those are handled below.)
+    const float inv = 1.0f / std::max(d, 2 * r), s = r * inv, co = std::sqrt(std::max(0.0f, 1 - s * s));
+    const float ux = dx * inv, uy = dy * inv;
+    const float lx = ux * co + uy * s, ly = uy * co - ux * s, hx = ux * co - uy * s, hy = uy * co + ux * s;
+    const float pl = lx / std::max(std::abs(lx) + std::abs(ly), 1e-30f);
+    const float ph = hx / std::max(std::abs(hx) + std::abs(hy), 1e-30f);
     // A hundredth of a bin of slack against rounding at bin edges.
-    first_bin_[i] = binOf(lo - 0.01f * 4.0f / kBins);
-    last_bin_[i] = binOf(hi + 0.01f * 4.0f / kBins);
+    const float lo = (ly < 0 ? 3.0f + pl : 1.0f - pl) - 0.01f * 4.0f / kBins;
+    const float hi = (hy < 0 ? 3.0f + ph : 1.0f - ph) + 0.01f * 4.0f / kBins;
+    first_bin_[i] = std::clamp(static_cast<int>(lo * (kBins / 4.0f)), 0, kBins - 1);
+    last_bin_[i] = std::clamp(static_cast<int>(hi * (kBins / 4.0f)), 0, kBins - 1);
+  }
+  always_.clear();
+  for (int i = 0; i < n; ++i) {
+    const Prism& p = prisms_[i];
+    const float r = p.radius * (1 + kRelMargin) + kAbsMargin;
+    if (key_[i] + r <= 2 * r) {  // near enough that the tangent construction loses precision
+      always_.push_back(i);
+      first_bin_[i] = -1;
+    } else if (key_[i] > tfar) {
+      first_bin_[i] = -1;  // out of reach
+    }
   }
   // Nearest first, ties by index: a unique order, whatever order_ held before. Consecutive
   // fans of a moving sensor are nearly in the same order, so insertion sort from the last
@@ -192,19 +203,48 @@ void PrismField::castFan(const Eigen::Vector3f& o, const Eigen::Vector3f* dirs, 
                          float* dist) {
   if (prisms_.empty() || n <= 0) return;
   bin(o, tfar);
+  // Per ray: horizontal length, slope and azimuth bin, in a loop of its own over plain
+  // arrays (vectorised).
+  ray_dx_.resize(n);
+  ray_dy_.resize(n);
+  ray_dz_.resize(n);
+  ray_h_.resize(n);
+  ray_slope_.resize(n);
+  ray_bin_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    ray_dx_[i] = dirs[i].x();
+    ray_dy_[i] = dirs[i].y();
+    ray_dz_[i] = dirs[i].z();
+  }
+  const float* rdx = ray_dx_.data();
+  const float* rdy = ray_dy_.data();
+  const float* rdz = ray_dz_.data();
+  float* rh = ray_h_.data();
+  float* rs = ray_slope_.data();
+  int* rb = ray_bin_.data();
+  for (int i = 0; i < n; ++i) {
+    const float dx = rdx[i], dy = rdy[i];
+    const float h = std::sqrt(dx * dx + dy * dy);
+    rh[i] = h;
+    rs[i] = rdz[i] / std::max(h, kVertical);
+    const float p = dx / std::max(std::abs(dx) + std::abs(dy), 1e-30f);
+    const float pa = dy < 0 ? 3.0f + p : 1.0f - p;  // pseudoAngle(dx, dy)
+    rb[i] = std::clamp(static_cast<int>(pa * (kBins / 4.0f)), 0, kBins - 1);
+  }
+  const float ox = o.x(), oy = o.y(), oz = o.z();
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f& d = dirs[i];
     float best = std::min(dist[i], tfar);
     bool found = false;
     for (int id : always_) {
-      const float t = hitPrism(prisms_[id], o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), tnear, best);
+      const float t = hitPrism(prisms_[id], ox, oy, oz, d.x(), d.y(), d.z(), tnear, best);
       if (t < best) {
         best = t;
         found = true;
       }
     }
-    const float h2 = d.x() * d.x() + d.y() * d.y();
-    if (h2 < 1e-12f) {  // (nearly) vertical: no azimuth to bin by
+    const int b = ray_bin_[i];
+    if (ray_h_[i] < kVertical) {  // no azimuth to bin by
       const float t = cast(o, d, tnear, best);
       if (t < best) {
         best = t;
@@ -212,8 +252,7 @@ void PrismField::castFan(const Eigen::Vector3f& o, const Eigen::Vector3f* dirs, 
       }
     } else {
       // A hit at distance t lies t * h from the origin horizontally, at height t * dz.
-      const float h = std::sqrt(h2), slope = d.z() / h;
-      const int b = binOf(pseudoAngle(d.x(), d.y()));
+      const float h = ray_h_[i], slope = ray_slope_[i];
       float reach = best * h + kAbsMargin;  // horizontal distance of the current hit
       for (int k = bin_start_[b], end = bin_start_[b + 1]; k < end; ++k) {
         const Candidate& c = candidates_[k];
@@ -222,7 +261,7 @@ void PrismField::castFan(const Eigen::Vector3f& o, const Eigen::Vector3f* dirs, 
         const float za = c.near * slope, zb = c.far * slope;
         const float margin = kAbsMargin + kRelMargin * c.far;
         if (std::min(za, zb) > c.z1 + margin || std::max(za, zb) < c.z0 - margin) continue;
-        const float t = hitPrism(prisms_[c.id], o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), tnear, best);
+        const float t = hitPrism(prisms_[c.id], ox, oy, oz, d.x(), d.y(), d.z(), tnear, best);
         if (t < best) {
           best = t;
           found = true;

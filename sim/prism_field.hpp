@@ -65,6 +65,8 @@ class PrismField {
   std::vector<int> always_;                // prisms tested by every ray
   std::vector<int> bin_start_, bin_fill_;
   std::vector<Candidate> candidates_;
+  std::vector<float> ray_dx_, ray_dy_, ray_dz_, ray_h_, ray_slope_;  // per ray of the fan
+  std::vector<int> ray_bin_;
 };
 
 }  // namespace explore
