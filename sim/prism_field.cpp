@@ -23,8 +23,9 @@ constexpr float kAbsMargin = 1e-4f;  // m
 constexpr float kVertical = 1e-6f;
 
 // Monotonic stand-in for atan2(y, x) in [0, 4): cheaper, and enough to bin directions.
+// (0, 0) gives 1.
 inline float pseudoAngle(float x, float y) {
-  const float p = x / (std::abs(x) + std::abs(y));
+  const float p = x / std::max(std::abs(x) + std::abs(y), 1e-30f);
   return y < 0 ? 3.0f + p : 1.0f - p;
 }
 
@@ -138,13 +139,11 @@ void PrismField::bin(const Eigen::Vector3f& o, float tfar) {
     const float inv = 1.0f / std::max(d, 2 * r), s = r * inv, co = std::sqrt(std::max(0.0f, 1 - s * s));
     const float ux = dx * inv, uy = dy * inv;
     const float lx = ux * co + uy * s, ly = uy * co - ux * s, hx = ux * co - uy * s, hy = uy * co + ux * s;
-    const float pl = lx / std::max(std::abs(lx) + std::abs(ly), 1e-30f);
-    const float ph = hx / std::max(std::abs(hx) + std::abs(hy), 1e-30f);
-    // A hundredth of a bin of slack against rounding at bin edges.
-    const float lo = (ly < 0 ? 3.0f + pl : 1.0f - pl) - 0.01f * 4.0f / kBins;
-    const float hi = (hy < 0 ? 3.0f + ph : 1.0f - ph) + 0.01f * 4.0f / kBins;
-    first_bin_[i] = std::clamp(static_cast<int>(lo * (kBins / 4.0f)), 0, kBins - 1);
-    last_bin_[i] = std::clamp(static_cast<int>(hi * (kBins / 4.0f)), 0, kBins - 1);
+    // A hundredth of a bin of slack against rounding at bin edges, wrapping through 0 = 4.
+    constexpr float kSlack = 0.01f * 4.0f / kBins;
+    const float lo = pseudoAngle(lx, ly) - kSlack, hi = pseudoAngle(hx, hy) + kSlack;
+    first_bin_[i] = binOf(lo < 0 ? lo + 4 : lo);
+    last_bin_[i] = binOf(hi >= 4 ? hi - 4 : hi);
   }
   always_.clear();
   for (int i = 0; i < n; ++i) {
@@ -227,9 +226,7 @@ void PrismField::castFan(const Eigen::Vector3f& o, const Eigen::Vector3f* dirs, 
     const float h = std::sqrt(dx * dx + dy * dy);
     rh[i] = h;
     rs[i] = rdz[i] / std::max(h, kVertical);
-    const float p = dx / std::max(std::abs(dx) + std::abs(dy), 1e-30f);
-    const float pa = dy < 0 ? 3.0f + p : 1.0f - p;  // pseudoAngle(dx, dy)
-    rb[i] = std::clamp(static_cast<int>(pa * (kBins / 4.0f)), 0, kBins - 1);
+    rb[i] = binOf(pseudoAngle(dx, dy));
   }
   const float ox = o.x(), oy = o.y(), oz = o.z();
   for (int i = 0; i < n; ++i) {

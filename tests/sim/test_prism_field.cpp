@@ -127,6 +127,7 @@ TEST(PrismField, FanEqualsTestingEveryPrism) {
   for (int i = 0; i < 400; ++i)
     ps.push_back(prism(-40 + 80 * u(rng), -40 + 80 * u(rng), -0.5, 0.1 + 0.4 * u(rng), 2 + 12 * u(rng),
                        u(rng) < 0.5 ? 12 : 7, u(rng)));
+  ps.push_back(prism(10.1, 0.25, -0.5, 0.3, 5, 12));  // straddles azimuth 0 (pseudo-angle 0 = 4) of the first origin
   PrismField field(ps);
   std::vector<Eigen::Vector3f> origins = {{0.1f, 0.2f, 1}, {-30, 12, 0.75f}};
   origins.push_back(Eigen::Vector3f(ps[0].base.x() + ps[0].radius * 1.2, ps[0].base.y(), 1));  // touching distance
@@ -141,6 +142,10 @@ TEST(PrismField, FanEqualsTestingEveryPrism) {
       dirs.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     }
     dirs.emplace_back(0, 0, 1);
+    for (int i = 0; i < 2000; ++i) {  // a fine sweep across azimuth 0
+      const double az = 0.06 * (i / 1999.0 - 0.5), el = 0.02 * (u(rng) - 0.5);
+      dirs.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    }
     std::vector<float> dist(dirs.size(), kInf);
     for (std::size_t i = 0; i < dist.size(); i += 3) dist[i] = 4.0f + 30.0f * static_cast<float>(u(rng));
     std::vector<float> fan = dist;
