@@ -47,9 +47,12 @@ double SafetyFilter::nearestGap(const Eigen::Vector2d& p, double yaw) const {
 double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {
   const double dx = cell.x() - p.x(), dy = cell.y() - p.y();
   const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-  const double ex = std::max(std::abs(lx) - 0.5 * body_.length, 0.0);
-  const double ey = std::max(std::abs(ly) - 0.5 * body_.width, 0.0);
-  return std::max(0.0, std::sqrt(ex * ex + ey * ey) - cell.z());
+  // Signed distance from the body's rectangle, less the cell's half size: negative when
+  // they overlap, by how much. (Clamped at 0, every motion of a body already touching a
+  // cell looked harmless, and a turn in place there swung a corner into a wall.)
+  const double ex = std::abs(lx) - 0.5 * body_.length, ey = std::abs(ly) - 0.5 * body_.width;
+  const double ox = std::max(ex, 0.0), oy = std::max(ey, 0.0);
+  return std::sqrt(ox * ox + oy * oy) + std::min(std::max(ex, ey), 0.0) - cell.z();
 }
 
 double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius) {

@@ -73,8 +73,8 @@ class SafetyFilter {
   VelocityCommand filter(const LocalView& view, const ObstacleGrid* grid, const Pose& robot,
                          const VelocityCommand& desired, double dt);
 
-  // Smallest gap (m) between an obstacle cell and the body of `robot` (0 when they
-  // overlap); +inf when none is within `radius` of its centre.
+  // Smallest gap (m) between an obstacle cell and the body of `robot` (negative when
+  // they overlap: by how much); +inf when none is within `radius` of its centre.
   double clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius);
 
   const SafetyStats& stats() const { return stats_; }

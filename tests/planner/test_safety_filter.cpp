@@ -103,6 +103,31 @@ TEST(SafetyFilter, TurningInPlaceNextToAPoleIsRefusedBackingAwayIsNot) {
   EXPECT_EQ(h.filter(view, &grid, at(0, -1.0, 0), {0.0, M_PI / 2}, 0.005).yaw_rate, M_PI / 2);
 }
 
+// Already overlapping a wall cell (noise can put a wall's hits into the cell on the free
+// side): a turn in place that swings a corner deeper into it is refused and the other way
+// round goes; moving away goes. With gaps clamped at 0 both turns looked harmless (the
+// corridor run that collided made this turn).
+TEST(SafetyFilter, OverlappingAWallNoTurnSwingsACornerDeeper) {
+  const LocalView view;
+  ObstacleGridParams gp;
+  gp.cell = 0.1;
+  ObstacleGrid grid(gp, bounds());
+  wallX(grid, -0.45, -2, 2);  // cells x -0.5..-0.4
+  // Heading along the wall but 25 deg off it: the rear-left corner reaches x = -0.42.
+  const Pose robot = at(-0.02, 0.0, M_PI / 2 + 25 * M_PI / 180);
+  SafetyFilter f;
+  EXPECT_LT(f.clearanceAt(view, &grid, robot, 2.0), -0.01);
+  // Counter-clockwise the corner goes deeper (to 47 deg off); clockwise it comes out.
+  SafetyFilter ccw;
+  EXPECT_EQ(ccw.filter(view, &grid, robot, {0.0, M_PI / 2}, 0.005).yaw_rate, -M_PI / 2);
+  SafetyFilter cw;
+  EXPECT_EQ(cw.filter(view, &grid, robot, {0.0, -M_PI / 2}, 0.005).yaw_rate, -M_PI / 2);
+  // Backing up leaves the wall (its heading points 25 deg towards it).
+  SafetyFilter back;
+  EXPECT_EQ(back.filter(view, &grid, robot, {-0.3, 0.0}, 0.005).forward, -0.3);
+
+}
+
 TEST(SafetyFilter, CloserThanTheClearanceItCreepsOnAfterEscapeTime) {
   const LocalView view;
   ObstacleGrid grid(grid02(), bounds());
