@@ -124,7 +124,7 @@ const Recording& recording(const std::string& name) {
   rec.world = loadWorld(name);
   rec.config = loadRunConfig(name, "ada", {}, {});
   const Config& c = rec.config;
-  RayScene scene(rec.world.mesh);
+  RayScene scene(rec.world);  // as the episode traces it
   Lidar lidar(scene, c.lidar, kSeed);
   OccupancyMap map(c.map);
   seedStartGround(map, rec.world.start);
@@ -159,7 +159,7 @@ void BM_DetectorWindow(benchmark::State& state, const std::string& world, const 
       b = e + 1;
     }
   }
-  RayScene scene(rec.world.mesh);
+  RayScene scene(rec.world);  // as the episode traces it
   Lidar lidar(scene, c.lidar, kSeed);
   OccupancyMap map(c.map);
   seedStartGround(map, rec.world.start);
@@ -231,7 +231,7 @@ const FinalState& finalState(const std::string& name) {
   const Config& c = rec.config;
   slot = std::make_unique<FinalState>();
   FinalState& fs = *slot;
-  RayScene scene(rec.world.mesh);
+  RayScene scene(rec.world);  // as the episode traces it
   Lidar lidar(scene, c.lidar, kSeed);
   fs.map = std::make_unique<OccupancyMap>(c.map);
   seedStartGround(*fs.map, rec.world.start);

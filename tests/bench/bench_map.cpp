@@ -174,7 +174,7 @@ RealWorld& realWorld(int i) {
   w.world = loadWorld(kWorlds[i]);
   const Config cfg = loadRunConfig(kWorlds[i], "ada", {}, {});
   w.map = cfg.map;
-  w.scene = std::make_unique<RayScene>(w.world.mesh);
+  w.scene = std::make_unique<RayScene>(w.world);  // as the episode traces it
   w.lidar = cfg.lidar;
   // Candidate poses on a 3 m grid within 12 m of the start: ground 0.75 m below on
   // roughly the start's level, nothing within 0.6 m around.
