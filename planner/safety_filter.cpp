@@ -114,11 +114,14 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
     if (!cells_.empty()) {
       const double now = nearestGap(p, robot.yaw);
       // Already closer than the clearance (a narrow passage, or the view changed):
-      // anything that does not bring the body closer still goes.
-      const double need = std::min(p_.clearance, now - p_.tolerance);
-      // At most six options, tried in order (fixed storage: this runs every physics step).
-      std::array<VelocityCommand, 6> options;
-      std::array<double, 6> margin{};
+      // anything that brings the body no more than `tolerance` closer still goes, but
+      // not below escape_min. (Without that floor, approaches each within the tolerance
+      // added up: a recovery reverse at 5 deg to a wall crept into it in a corridor run.)
+      const double need =
+          std::min(p_.clearance, std::max(now - p_.tolerance, std::min(now, p_.escape_min)));
+      // At most seven options, tried in order (fixed storage: this runs every physics step).
+      std::array<VelocityCommand, 7> options;
+      std::array<double, 7> margin{};
       std::size_t n = 0;
       options[n++] = desired;
       if (std::abs(desired.forward) > 1e-6) {
@@ -131,6 +134,10 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       // wall, the other direction often clears it (the follower then keeps turning
       // that way once the heading error passes 180 deg).
       if (std::abs(desired.yaw_rate) > 1e-6) options[n++] = {0.0, -desired.yaw_rate};
+      // Last, straight on: close beside a wall no turn may go (a corner swings into it),
+      // and only driving on at the slight angle away from it makes room to turn.
+      if (std::abs(desired.forward) > 1e-6 && std::abs(desired.yaw_rate) > 1e-6)
+        options[n++] = {desired.forward, 0.0};
       out = VelocityCommand{};
       forced_stop = true;
       for (std::size_t i = 0; i < n; ++i) {

@@ -5,7 +5,7 @@
 // refused when the body would come closer than `clearance` to an obstacle: a cell
 // of the fine ObstacleGrid (raw LiDAR points), or an obstacle column of the 2.5D
 // view. Slower arcs (1/2, 1/4, 1/8 of the speed), turning in place (either way
-// round) and stopping are tried instead, in that order.
+// round), driving straight on and stopping are tried instead, in that order.
 //
 // Why: the roadmap edges are checked with a circular footprint, but the follower
 // strays from them (arcs while it turns, corners), edges are checked once and
@@ -30,7 +30,7 @@ struct SafetyParams {
   double clearance = 0.1;
   double hold_s = 0.25;    // s a candidate command is assumed held before braking (replanned every tick)
   double step_s = 0.05;    // s between rolled-out poses
-  double tolerance = 0.01; // m; a command that does not bring the body closer than this is allowed
+  double tolerance = 0.01; // m; closer than the clearance, a command that comes no closer than this goes (down to escape_min)
   double escape_s = 2.0;      // s held at a stop with a motion wanted: then the least bad motion goes
   double escape_min = 0.02;   // m; ... but only when it keeps at least this gap
 

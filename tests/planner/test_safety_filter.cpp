@@ -128,6 +128,60 @@ TEST(SafetyFilter, OverlappingAWallNoTurnSwingsACornerDeeper) {
 
 }
 
+// Reversing at 5 deg towards a wall from 0.06 m (inside the clearance): each roll-out
+// comes closer by less than the tolerance, but the approaches must not add up below
+// escape_min (a corridor run's recovery reverses crept into the wall that way).
+TEST(SafetyFilter, SlowApproachesDoNotAddUpBelowEscapeMin) {
+  const LocalView view;
+  ObstacleGridParams gp;
+  gp.cell = 0.1;
+  ObstacleGrid grid(gp, bounds());
+  wallX(grid, -0.45, -5, 5);  // cells x -0.5..-0.4
+  const double yaw = M_PI / 2 - 5 * M_PI / 180;  // reversing heads towards -x
+  const double extent = 0.3 * std::cos(5 * M_PI / 180) + 0.3 * std::sin(5 * M_PI / 180);
+  SafetyFilter f;
+  Unicycle u;
+  u.pose = at(-0.4 + extent + 0.06, 0.0, yaw);
+  ASSERT_NEAR(f.clearanceAt(view, &grid, u.pose, 2.0), 0.06, 0.003);  // cells are squares, not a line
+  double closest = 1e9;
+  for (int i = 0; i < 2000; ++i) {  // 10 s of "back off at 0.3 m/s"
+    u.step(f.filter(view, &grid, u.pose, {-0.3, 0.0}, 0.005), 0.005);
+    closest = std::min(closest, f.clearanceAt(view, &grid, u.pose, 2.0));
+  }
+  EXPECT_GE(closest, SafetyParams{}.escape_min - 1e-3);
+  EXPECT_LT(closest, SafetyParams{}.escape_min + 0.01);  // it did back off up to the floor
+}
+
+// Beside a wall, 0.06 m from it and heading 6 deg away from it: every arc and either turn
+// in place swings a corner into it; driving straight on goes, makes room, and the turn
+// then goes (a corridor run stood here for 25 minutes).
+TEST(SafetyFilter, BesideAWallWhereNoTurnGoesItDrivesStraightOnFirst) {
+  const LocalView view;
+  ObstacleGridParams gp;
+  gp.cell = 0.1;
+  ObstacleGrid grid(gp, bounds());
+  wallX(grid, -0.45, -10, 10);  // cells x -0.5..-0.4
+  const double off = 6 * M_PI / 180;
+  const double extent = 0.3 * std::cos(off) + 0.3 * std::sin(off);
+  SafetyFilter f;
+  Unicycle u;
+  u.pose = at(-0.4 + extent + 0.06, 0.0, M_PI / 2 - off);
+  const VelocityCommand want{0.67, -M_PI / 2};  // turn right, away from the wall
+  const VelocityCommand first = f.filter(view, &grid, u.pose, want, 0.005);
+  EXPECT_EQ(first.forward, want.forward);
+  EXPECT_EQ(first.yaw_rate, 0.0);
+  double closest = 1e9;
+  bool turned = false;
+  for (int i = 0; i < 1000 && !turned; ++i) {  // up to 5 s
+    const VelocityCommand c = f.filter(view, &grid, u.pose, want, 0.005);
+    turned = c.yaw_rate != 0.0;
+    u.step(c, 0.005);
+    closest = std::min(closest, f.clearanceAt(view, &grid, u.pose, 2.0));
+  }
+  EXPECT_TRUE(turned);
+  EXPECT_GE(closest, 0.05);
+}
+
 TEST(SafetyFilter, CloserThanTheClearanceItCreepsOnAfterEscapeTime) {
   const LocalView view;
   ObstacleGrid grid(grid02(), bounds());

@@ -4,17 +4,17 @@
 #
 # Explored-volume floors: about 70% of what the runs reached when they were set
 # (seed 1, 120 s; measured values in the comments, with the safety layer and
-# its obstacle grid; other seeds reach roughly 0.7-1.5 of these), so that a regression in
+# its obstacle grid; seeds 2 and 3 reach 0.5-1.4 of these), so that a regression in
 # sensing, mapping, detection or planning fails the test. The runs are
 # deterministic: a run that collides fails every time until the vehicle,
 # terrain check or follower is fixed.
 set(SMOKE_DURATION 120)
-set(SMOKE_MIN_corridor_ada 1748)  # measured: 2498 m^3
-set(SMOKE_MIN_corridor_dsvp 1762)  # measured: 2518 m^3
-set(SMOKE_MIN_forest_ada 6588)  # measured: 9413 m^3
-set(SMOKE_MIN_forest_dsvp 7467)  # measured: 10667 m^3
-set(SMOKE_MIN_garage_ada 6823)  # measured: 9748 m^3
-set(SMOKE_MIN_garage_dsvp 6492)  # measured: 9275 m^3
+set(SMOKE_MIN_corridor_ada 1276)  # measured: 1824 m^3
+set(SMOKE_MIN_corridor_dsvp 2049)  # measured: 2927 m^3
+set(SMOKE_MIN_forest_ada 7365)  # measured: 10522 m^3
+set(SMOKE_MIN_forest_dsvp 7991)  # measured: 11416 m^3
+set(SMOKE_MIN_garage_ada 5100)  # measured: 7286 m^3
+set(SMOKE_MIN_garage_dsvp 6687)  # measured: 9553 m^3
 
 foreach(world corridor forest garage)
   foreach(detector ada dsvp)
