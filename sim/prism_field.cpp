@@ -13,8 +13,8 @@ namespace explore {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-// Azimuth bins of a fan: ~0.35 deg each. Measured on the forest scans: 512 bins test more
-// trunks per ray, 2048 cost more to fill than they save.
+// Azimuth bins of a fan: ~0.35 deg each, about the VLP-16's azimuth step. Not critical:
+// forest scans traced as fast with 512 or 2048 (ratios 1.00 to 1.01, 7 pairs each).
 constexpr int kBins = 1024;
 // Margins that keep the binning and culling conservative under float rounding.
 constexpr float kRelMargin = 1e-5f;
