@@ -143,7 +143,8 @@ float RayScene::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, 
 
 namespace {
 
-// Traces rays [0, n) in packets of 16 (SoA); origin(i) and dir(i) give ray i.
+// Traces rays [0, n) in packets of 16 (SoA); origin(i) and dir(i) give ray i. out[i]
+// (+inf: nothing yet) is lowered to the hit within [tnear, min(out[i], tfar)].
 template <class OriginFn>
 void tracePackets(RTCScene scene, OriginFn origin, const Eigen::Vector3f* dirs, int n, float tnear,
                   float tfar, float* out) {
@@ -174,13 +175,13 @@ void tracePackets(RTCScene scene, OriginFn origin, const Eigen::Vector3f* dirs, 
       rh.ray.dir_x[k] = d.x();
       rh.ray.dir_y[k] = d.y();
       rh.ray.dir_z[k] = d.z();
-      rh.ray.tfar[k] = tfar;
+      rh.ray.tfar[k] = std::min(tfar, out[i]);
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
     rtcIntersect16(valid, scene, &ctx, &rh);
     for (int k = 0; k < m; ++k)
-      out[base + k] = rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? kInf : rh.ray.tfar[k];
+      if (rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) out[base + k] = rh.ray.tfar[k];
   }
 }
 
@@ -188,6 +189,7 @@ void tracePackets(RTCScene scene, OriginFn origin, const Eigen::Vector3f* dirs, 
 
 void RayScene::castMany(const Eigen::Vector3f* origins, const Eigen::Vector3f* dirs, int n,
                         float tnear, float tfar, float* out) const {
+  std::fill(out, out + n, kInf);
   tracePackets(impl_->scene, [origins](int i) -> const Eigen::Vector3f& { return origins[i]; }, dirs,
                n, tnear, tfar, out);
   if (impl_->prisms.empty()) return;
@@ -197,9 +199,11 @@ void RayScene::castMany(const Eigen::Vector3f* origins, const Eigen::Vector3f* d
 
 void RayScene::castMany(const Eigen::Vector3f& origin, const Eigen::Vector3f* dirs, int n, float tnear,
                         float tfar, float* out) const {
+  // Prisms first: a ray that hits a trunk then traces the rest of the scene only up to it.
+  std::fill(out, out + n, kInf);
+  impl_->prisms.castFan(origin, dirs, n, tnear, tfar, out);
   tracePackets(impl_->scene, [&origin](int) -> const Eigen::Vector3f& { return origin; }, dirs, n,
                tnear, tfar, out);
-  impl_->prisms.castFan(origin, dirs, n, tnear, tfar, out);
 }
 
 // ---------------------------------------------------------------------------
