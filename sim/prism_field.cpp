@@ -65,13 +65,12 @@ PrismField::PrismField(const std::vector<UprightPrism>& prisms) {
   }
 }
 
-// The circumscribed circle first: a line meets the polygon only inside it, and it enters
-// the polygon through the face whose arc holds its circle entry (the line crosses that arc's
-// circular segment first), and leaves through the face of its circle exit. Taking each
-// face's neighbours too keeps this exact when a crossing is at a corner: every front face
-// bounds the entry from below and every back face bounds the exit from above (Cyrus-Beck),
-// and a line that misses the polygon gets an entry or exit outside the circle. Then the z
-// reports where it leaves, like a ray from inside a closed triangle mesh.
+// The circumscribed circle first (a line meets the polygon only inside it), then
+// Cyrus-Beck over the z slab and all faces: every front face bounds the entry from below,
+// every back face bounds the exit from above. (Only the faces at the circle's entry and
+// exit and their neighbours would do, but that measured 13% slower for 16 faces, and a
+// branch-free loop over all faces 12% slower.) A ray from inside reports where it leaves,
+// like a ray from inside a closed triangle mesh.
 float PrismField::hitPrism(const Prism& p, float ox, float oy, float oz, float dx, float dy, float dz,
                            float tnear, float tfar) const {
   ox -= p.cx;
