@@ -70,7 +70,8 @@ bool LocalView::index(double x, double y, int& ix, int& iy) const {
   return true;
 }
 
-void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
+void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
+                      const std::optional<Eigen::Vector2d>& standing) {
   const octomap::OcTree& tree = map.tree();
   area_ = area;
   cell_ = tree.getResolution();
@@ -221,6 +222,21 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z) {
       c.traversable = step_ok && grad <= tan_max && std::abs(offset) <= step &&
                       c.clearance >= P.vehicle_height - 1e-6;
     }
+
+  // Under the robot: it stands there, whatever the voxels say. (In a doorway, stray hits
+  // of the jamb made a step next to the floor cells the robot stood on: no edge left its
+  // node, no tree grew, and the run ended "complete" at 133 s.)
+  if (standing) {
+    int ix, iy;
+    if (index(standing->x(), standing->y(), ix, iy))
+      for (const auto& [dx, dy] : footprint_) {
+        const int x = ix + dx, y = iy + dy;
+        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+        SurfaceCell& c = cells_[std::size_t(y) * nx_ + x];
+        // Its own level only: not a stray "surface" a metre up beside it.
+        if (c.known && !c.obstacle && std::abs(c.z - ref_z) <= P.max_step + cell_) c.traversable = true;
+      }
+  }
 
   // The footprint surface per cell, computed on first use: nodeAt and edgeTraversable
   // ask for the same cells tens of thousands of times per window (DSVP's biased draws,

@@ -57,7 +57,10 @@ class LocalView {
   LocalView(const TerrainParams& params = {}) : params_(params) {}
 
   // Rebuild over `area` (x,y) around the reference height ref_z (the robot's ground contact).
-  void build(const OccupancyMap& map, const Rect& area, double ref_z);
+  // `standing`: where the robot stands, if it does: the known cells under its footprint
+  // at about its level count as traversable (it stands on them), unless obstacles.
+  void build(const OccupancyMap& map, const Rect& area, double ref_z,
+             const std::optional<Eigen::Vector2d>& standing = std::nullopt);
 
   const TerrainParams& params() const { return params_; }
   const Rect& area() const { return area_; }

@@ -44,7 +44,7 @@ class ExplorationAutonomy : public Autonomy {
     // Outside the exploration bounds nothing is valid: the forest's ground goes on
     // 5 m past them and ends in a drop.
     area = area.intersect(bounds_);
-    view_.build(in.map, area, in.robot.position.z());
+    view_.build(in.map, area, in.robot.position.z(), Eigen::Vector2d(in.robot.position.head<2>()));
     rec.view_ms = msSince(t0);
 
     t0 = Clock::now();

@@ -191,6 +191,32 @@ TEST(LocalView, UnknownGroundInTheFootprintNeedsSomeKnownSupport) {
   EXPECT_NEAR(v.nodeAt(0.5, 0.1)->z(), 0.75, 1e-6);
 }
 
+// A stray block of hits 0.9-1.2 m over the floor (as a door jamb's edge gives): its top is a
+// "surface" with clearance, a step up from the floor cells beside it, which are then not
+// traversable. A robot standing on one of them still stands there: with `standing`, the
+// cells under it at its level are traversable and edges leave its node.
+TEST(LocalView, TheRobotStandsOnTheCellsUnderIt) {
+  OccupancyMap m(params(0.3));
+  fill(m, {-5, -5, -0.3}, {5, 5, 0}, true);
+  fill(m, {-5, -5, 0}, {5, 5, 2.4}, false);
+  fill(m, {0.6, 0, 0.9}, {0.9, 0.3, 1.2}, true);
+  const Eigen::Vector3d robot(0.15, 0.15, 0), away(-2.0, 0.15, 0);
+  LocalView plain;
+  plain.build(m, rect(-4, -4, 4, 4), 0.0);
+  ASSERT_NEAR(*plain.surfaceHeight(0.75, 0.15), 1.2, 1e-6);  // the stray "surface"
+  EXPECT_FALSE(plain.cell(0.45, 0.15)->traversable);          // beside it: a step
+  EXPECT_FALSE(plain.nodeValid(robot));
+  EXPECT_FALSE(plain.edgeTraversable(robot, away));
+  LocalView v;
+  v.build(m, rect(-4, -4, 4, 4), 0.0, Eigen::Vector2d(robot.head<2>()));
+  EXPECT_TRUE(v.cell(0.45, 0.15)->traversable);
+  EXPECT_FALSE(v.cell(0.75, 0.15)->traversable);  // not its level: stays a step
+  EXPECT_TRUE(v.nodeValid(robot));
+  EXPECT_TRUE(v.edgeTraversable(robot, away));
+  // Away from the robot nothing changes.
+  EXPECT_EQ(v.cell(1.05, 0.15)->traversable, plain.cell(1.05, 0.15)->traversable);
+}
+
 // Brute-force oracle: per cell, voxel states by OccupancyMap::state() (one search each),
 // the same surface rule, and a plane fit solved with Eigen.
 TEST(LocalView, MatchesABruteForceOracleOnRandomMaps) {

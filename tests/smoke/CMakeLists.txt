@@ -4,17 +4,17 @@
 #
 # Explored-volume floors: about 70% of what the runs reached when they were set
 # (seed 1, 120 s; measured values in the comments, with the safety layer and
-# its obstacle grid; seeds 2 and 3 reach 0.5-1.4 of these), so that a regression in
+# its obstacle grid; seeds 2 and 3 reach 0.7-1.2 of these), so that a regression in
 # sensing, mapping, detection or planning fails the test. The runs are
 # deterministic: a run that collides fails every time until the vehicle,
 # terrain check or follower is fixed.
 set(SMOKE_DURATION 120)
-set(SMOKE_MIN_corridor_ada 1276)  # measured: 1824 m^3
-set(SMOKE_MIN_corridor_dsvp 2049)  # measured: 2927 m^3
-set(SMOKE_MIN_forest_ada 7365)  # measured: 10522 m^3
-set(SMOKE_MIN_forest_dsvp 7991)  # measured: 11416 m^3
-set(SMOKE_MIN_garage_ada 5100)  # measured: 7286 m^3
-set(SMOKE_MIN_garage_dsvp 6687)  # measured: 9553 m^3
+set(SMOKE_MIN_corridor_ada 1454)  # measured: 2078 m^3
+set(SMOKE_MIN_corridor_dsvp 2266)  # measured: 3238 m^3
+set(SMOKE_MIN_forest_ada 7344)  # measured: 10492 m^3
+set(SMOKE_MIN_forest_dsvp 7386)  # measured: 10552 m^3
+set(SMOKE_MIN_garage_ada 5508)  # measured: 7869 m^3
+set(SMOKE_MIN_garage_dsvp 6908)  # measured: 9870 m^3
 
 foreach(world corridor forest garage)
   foreach(detector ada dsvp)
