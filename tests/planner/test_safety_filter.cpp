@@ -23,6 +23,12 @@ ObstacleGridParams grid02() {
   p.cell = 0.2;
   return p;
 }
+// ... and these on 0.1 m cells (the default).
+ObstacleGridParams grid01() {
+  ObstacleGridParams p;
+  p.cell = 0.1;
+  return p;
+}
 
 Pose at(double x, double y, double yaw) {
   Pose p;
@@ -38,6 +44,13 @@ void wallX(ObstacleGrid& g, double x, double y0, double y1) {
 }
 void pole(ObstacleGrid& g, double x, double y) {
   for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(x), float(y), float(z)});
+}
+
+// The 0.6 m body heading along +y but `off` rad towards +x, its nearest corner `gap` m
+// right of a wall face at x = -0.4.
+Pose besideWallAtX(double off, double gap) {
+  const double extent = 0.3 * std::cos(off) + 0.3 * std::sin(off);  // half-width across x
+  return at(-0.4 + extent + gap, 0.0, M_PI / 2 - off);
 }
 
 // Unicycle with the vehicle's ramped forward speed (as sim/vehicle.cpp).
@@ -109,9 +122,7 @@ TEST(SafetyFilter, TurningInPlaceNextToAPoleIsRefusedBackingAwayIsNot) {
 // corridor run that collided made this turn).
 TEST(SafetyFilter, OverlappingAWallNoTurnSwingsACornerDeeper) {
   const LocalView view;
-  ObstacleGridParams gp;
-  gp.cell = 0.1;
-  ObstacleGrid grid(gp, bounds());
+  ObstacleGrid grid(grid01(), bounds());
   wallX(grid, -0.45, -2, 2);  // cells x -0.5..-0.4
   // Heading along the wall but 25 deg off it: the rear-left corner reaches x = -0.42.
   const Pose robot = at(-0.02, 0.0, M_PI / 2 + 25 * M_PI / 180);
@@ -133,15 +144,11 @@ TEST(SafetyFilter, OverlappingAWallNoTurnSwingsACornerDeeper) {
 // escape_min (a corridor run's recovery reverses crept into the wall that way).
 TEST(SafetyFilter, SlowApproachesDoNotAddUpBelowEscapeMin) {
   const LocalView view;
-  ObstacleGridParams gp;
-  gp.cell = 0.1;
-  ObstacleGrid grid(gp, bounds());
+  ObstacleGrid grid(grid01(), bounds());
   wallX(grid, -0.45, -5, 5);  // cells x -0.5..-0.4
-  const double yaw = M_PI / 2 - 5 * M_PI / 180;  // reversing heads towards -x
-  const double extent = 0.3 * std::cos(5 * M_PI / 180) + 0.3 * std::sin(5 * M_PI / 180);
   SafetyFilter f;
   Unicycle u;
-  u.pose = at(-0.4 + extent + 0.06, 0.0, yaw);
+  u.pose = besideWallAtX(5 * M_PI / 180, 0.06);  // reversing heads towards -x
   ASSERT_NEAR(f.clearanceAt(view, &grid, u.pose, 2.0), 0.06, 0.003);  // cells are squares, not a line
   double closest = 1e9;
   for (int i = 0; i < 2000; ++i) {  // 10 s of "back off at 0.3 m/s"
@@ -157,15 +164,11 @@ TEST(SafetyFilter, SlowApproachesDoNotAddUpBelowEscapeMin) {
 // then goes (a corridor run stood here for 25 minutes).
 TEST(SafetyFilter, BesideAWallWhereNoTurnGoesItDrivesStraightOnFirst) {
   const LocalView view;
-  ObstacleGridParams gp;
-  gp.cell = 0.1;
-  ObstacleGrid grid(gp, bounds());
+  ObstacleGrid grid(grid01(), bounds());
   wallX(grid, -0.45, -10, 10);  // cells x -0.5..-0.4
-  const double off = 6 * M_PI / 180;
-  const double extent = 0.3 * std::cos(off) + 0.3 * std::sin(off);
   SafetyFilter f;
   Unicycle u;
-  u.pose = at(-0.4 + extent + 0.06, 0.0, M_PI / 2 - off);
+  u.pose = besideWallAtX(6 * M_PI / 180, 0.06);
   const VelocityCommand want{0.67, -M_PI / 2};  // turn right, away from the wall
   const VelocityCommand first = f.filter(view, &grid, u.pose, want, 0.005);
   EXPECT_EQ(first.forward, want.forward);
@@ -206,9 +209,7 @@ TEST(SafetyFilter, CloserThanTheClearanceItCreepsOnAfterEscapeTime) {
 
 TEST(SafetyFilter, BoxedInItStaysStopped) {
   const LocalView view;
-  ObstacleGridParams gp;
-  gp.cell = 0.1;
-  ObstacleGrid grid(gp, bounds());
+  ObstacleGrid grid(grid01(), bounds());
   // A 0.54 m body, cells 0.03 m from it on all four sides (and the corners): no
   // motion keeps escape_min, so nothing goes, not even after escape_s.
   for (double t = -0.35; t <= 0.36; t += 0.1) {
