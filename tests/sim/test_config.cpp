@@ -2,15 +2,23 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace explore {
 namespace {
 
+// In a directory of this process's own: CTest runs each test as a process of its own, in
+// parallel, and tests that wrote the same file read each other's (a flaky CI failure).
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("explore_config_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
   std::ofstream(path) << text;
   return path;
 }

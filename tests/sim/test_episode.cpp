@@ -4,6 +4,7 @@
 #include "sim/world.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -43,7 +44,9 @@ std::string tempDir(const std::string& name) {
 
 const World& room() {
   static const World w = [] {
-    const std::string path = (fs::path(::testing::TempDir()) / "episode_room.yaml").string();
+    // Per process: parallel CTest processes must not write one file while another reads it.
+    const std::string path =
+        (fs::path(::testing::TempDir()) / ("episode_room_" + std::to_string(::getpid()) + ".yaml")).string();
     std::ofstream(path) << kRoomYaml;
     return loadWorld(path);
   }();
