@@ -30,6 +30,12 @@ int compareCrossing(int ki, int ai, int kj, int aj) {
 
 }  // namespace
 
+bool gainFovAccepts(const GainParams& params, double dx, double dy, double dz) {
+  if (params.fov_rule == "off") return true;
+  const double limit = std::hypot(dx, dy) * std::tan(params.vertical_fov_deg * M_PI / 360.0);
+  return params.fov_rule == "symmetric" ? std::abs(dz) < limit : dz < limit;
+}
+
 std::vector<Eigen::Vector3i> supercoverRay(const Eigen::Vector3i& d) {
   std::vector<Eigen::Vector3i> out;
   const std::array<int, 3> a = {std::abs(d.x()), std::abs(d.y()), std::abs(d.z())};
@@ -64,7 +70,9 @@ std::vector<Eigen::Vector3i> supercoverRay(const Eigen::Vector3i& d) {
 
 // ---------------------------------------------------------------- reference
 
-long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params) {
+long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params,
+                    const GainWindow* window) {
+  if (!params.clip_to_window) window = nullptr;
   const octomap::OcTree& tree = map.tree();
   const double res = tree.getResolution();
   octomap::OcTreeKey c;
@@ -91,6 +99,8 @@ long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const 
         const Eigen::Vector3d dir = p - cc;
         if (dir.squaredNorm() > r2 + kEps) continue;
         if (std::abs(dir.z()) > params.z_band + kEps) continue;
+        if (!gainFovAccepts(params, dx * res, dy * res, dz * res)) continue;
+        if (window && !window->contains(cc + Eigen::Vector3d(dx, dy, dz) * res)) continue;
         if (tree.search(k) != nullptr) continue;  // known: free or occupied
         bool visible = true;
         for (const Eigen::Vector3i& v : supercoverRay(Eigen::Vector3i(dx, dy, dz))) {
@@ -107,8 +117,9 @@ long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const 
   return count;
 }
 
-double referenceGain(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params) {
-  const long n = referenceCount(map, node, params);
+double referenceGain(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params,
+                     const GainWindow* window) {
+  const long n = referenceCount(map, node, params, window);
   if (static_cast<double>(n) < params.min_effective_gain) return 0.0;
   const double res = map.tree().getResolution();
   return static_cast<double>(n) * res * res * res;
@@ -160,6 +171,7 @@ struct GainEvaluator::Cache {
           const double ddx = dx * res, ddy = dy * res, ddz = dz * res;
           if (ddx * ddx + ddy * ddy + ddz * ddz > r2 + kEps) continue;
           if (std::abs(ddz) > p.z_band + kEps) continue;
+          if (!gainFovAccepts(p, ddx, ddy, ddz)) continue;
           Target t;
           t.d = Eigen::Vector3i(dx, dy, dz);
           t.ray_begin = static_cast<std::uint32_t>(ray_cells.size());
@@ -286,12 +298,22 @@ struct GainEvaluator::Cache {
     return true;
   }
 
-  long countDense(const Eigen::Vector3i& l) const {
+  // Whether every target around the voxel centre cc lies inside the window (then no
+  // per-target test is needed), and the per-target test otherwise.
+  bool allInside(const GainWindow& w, const Eigen::Vector3d& cc) const {
+    const Eigen::Vector3d r(reach_xy * table_res, reach_xy * table_res, reach_z * table_res);
+    return w.contains(cc - r) && w.contains(cc + r);
+  }
+
+  long countDense(const Eigen::Vector3i& l, const GainWindow* w, const Eigen::Vector3d& cc) const {
     const std::uint8_t* base = &cells[static_cast<std::size_t>(linear(l))];
     if (*base == kOccupied) return 0;
+    if (w && allInside(*w, cc)) w = nullptr;
     long count = 0;
-    for (const LinTarget& t : lin_target) {
+    for (std::size_t i = 0; i < lin_target.size(); ++i) {
+      const LinTarget& t = lin_target[i];
       if (base[t.offset] != kUnknown) continue;
+      if (w && !w->contains(cc + targets[i].d.cast<double>() * table_res)) continue;
       bool visible = true;
       for (std::uint32_t r = t.ray_begin; r < t.ray_end; ++r)
         if (base[lin_ray[r]] == kOccupied) {
@@ -304,7 +326,8 @@ struct GainEvaluator::Cache {
   }
 
   // Same count as the dense path, straight on the octree (nodes outside the box).
-  long countOnTree(const octomap::OcTree& t, const octomap::OcTreeKey& c) const {
+  long countOnTree(const octomap::OcTree& t, const octomap::OcTreeKey& c, const GainWindow* w,
+                   const Eigen::Vector3d& cc) const {
     auto state = [&t, &c](const Eigen::Vector3i& d) {
       const octomap::OcTreeKey k(static_cast<octomap::key_type>(c[0] + d.x()),
                                  static_cast<octomap::key_type>(c[1] + d.y()),
@@ -315,6 +338,7 @@ struct GainEvaluator::Cache {
     if (state(Eigen::Vector3i::Zero()) == kOccupied) return 0;
     long count = 0;
     for (const Target& tg : targets) {
+      if (w && !w->contains(cc + tg.d.cast<double>() * table_res)) continue;
       if (state(tg.d) != kUnknown) continue;
       bool visible = true;
       for (std::uint32_t r = tg.ray_begin; r < tg.ray_end; ++r)
@@ -330,10 +354,12 @@ struct GainEvaluator::Cache {
 
 GainEvaluator::GainEvaluator(const GainParams& params) : params_(params), cache_(std::make_unique<Cache>()) {}
 GainEvaluator::~GainEvaluator() = default;
-GainEvaluator::GainEvaluator(const GainEvaluator& o) : params_(o.params_), cache_(std::make_unique<Cache>()) {}
+GainEvaluator::GainEvaluator(const GainEvaluator& o)
+    : params_(o.params_), window_(o.window_), cache_(std::make_unique<Cache>()) {}
 GainEvaluator& GainEvaluator::operator=(const GainEvaluator& o) {
   if (this != &o) {
     params_ = o.params_;
+    window_ = o.window_;
     cache_ = std::make_unique<Cache>();  // a copy starts without a prepared window
   }
   return *this;
@@ -373,6 +399,9 @@ void GainEvaluator::prepare(const OccupancyMap& map, const Eigen::Vector3d& box_
   c.chunks_filled = 0;
 }
 
+void GainEvaluator::setWindow(const GainWindow& window) { window_ = window; }
+void GainEvaluator::clearWindow() { window_.reset(); }
+
 void GainEvaluator::release() {
   cache_->tree = nullptr;
   cache_->cells.clear();
@@ -389,11 +418,13 @@ long GainEvaluator::countVisibleUnknown(const OccupancyMap& map, const Eigen::Ve
                                                 static_cast<float>(node.z())),
                               k))
     return 0;
+  const GainWindow* w = params_.clip_to_window && window_ ? &*window_ : nullptr;
+  const Eigen::Vector3d cc(tree.keyToCoord(k[0]), tree.keyToCoord(k[1]), tree.keyToCoord(k[2]));
   if (c.tree == &tree) {
     const Eigen::Vector3i l(k[0] - c.kmin[0], k[1] - c.kmin[1], k[2] - c.kmin[2]);
-    if (c.ensure(l)) return c.countDense(l);
+    if (c.ensure(l)) return c.countDense(l, w, cc);
   }
-  return c.countOnTree(tree, k);
+  return c.countOnTree(tree, k, w, cc);
 }
 
 double GainEvaluator::gain(const OccupancyMap& map, const Eigen::Vector3d& node) const {
@@ -412,25 +443,20 @@ CellState GainEvaluator::state(const OccupancyMap& map, const Eigen::Vector3d& p
   return s == kUnknown ? CellState::Unknown : (s == kOccupied ? CellState::Occupied : CellState::Free);
 }
 
-bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  // The voxels of OccupancyMap::lineOfSight: octomap's computeRayKeys on the float
-  // points (its DDA copied below with the same float / double arithmetic, so the same
-  // keys), then the end voxel. Each is looked up as it is reached and the walk stops
-  // at the first occupied one: the same answer without building the key list.
-  Cache& c = *cache_;
-  const octomap::OcTree& tree = map.tree();
-  const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
-  const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
-  octomap::OcTreeKey key_origin, key_end;
-  if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
-  const auto occupied = [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) == kOccupied; };
-  if (occupied(key_end)) return false;
-  if (key_origin == key_end) return true;  // computeRayKeys: empty ray
-  if (occupied(key_origin)) return false;
+namespace {
 
+// Walks the keys of octomap's computeRayKeys(a, b) (its DDA copied in ray_dda.hpp
+// with the same float / double arithmetic, so the same keys), origin first, end
+// excluded, and calls stop(key) on each; returns true when the walk ends without
+// stop() saying so. Each key is looked up as it is reached: the answer without
+// building the key list.
+template <class Stop>
+bool walkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
+                 const octomap::OcTreeKey& key_origin, const octomap::OcTreeKey& key_end, Stop stop) {
+  if (key_origin == key_end) return true;  // computeRayKeys: empty ray
+  if (stop(key_origin)) return false;
   RayDda r = startRayDda(tree, tree.getResolution(), origin, end, key_origin);
   octomap::OcTreeKey current_key = key_origin;
-  // Incremental phase: every key computeRayKeys would add, checked on the way.
   while (true) {
     unsigned int dim;
     if (r.tMax[0] < r.tMax[1])
@@ -442,8 +468,58 @@ bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& 
     if (current_key == key_end) return true;
     const double dist_from_origin = std::min(std::min(r.tMax[0], r.tMax[1]), r.tMax[2]);
     if (dist_from_origin > r.length) return true;
-    if (occupied(current_key)) return false;
+    if (stop(current_key)) return false;
   }
+}
+
+}  // namespace
+
+bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  // The voxels of OccupancyMap::lineOfSight: computeRayKeys on the float points, then
+  // the end voxel; false at the first occupied one.
+  Cache& c = *cache_;
+  const octomap::OcTree& tree = map.tree();
+  const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
+  const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
+  const auto occupied = [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) == kOccupied; };
+  if (occupied(key_end)) return false;
+  return walkRayKeys(tree, origin, end, key_origin, key_end, occupied);
+}
+
+bool GainEvaluator::lineFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  Cache& c = *cache_;
+  const octomap::OcTree& tree = map.tree();
+  const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
+  const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
+  return walkRayKeys(tree, origin, end, key_origin, key_end,
+                     [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) != kFree; });
+}
+
+bool GainEvaluator::boxSweepFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                 const Eigen::Vector3d& box) const {
+  // volumetric_mapping's getLineStatusBoundingBox (which DSVP calls): lines between
+  // the same offsets of start and end, offsets on a grid over the box whose step is
+  // at most the resolution, so that no voxel of the sweep is missed.
+  const double res = map.tree().getResolution();
+  constexpr double kEpsilon = 0.001;
+  int n[3];
+  double disc[3];
+  for (int i = 0; i < 3; ++i) {
+    n[i] = static_cast<int>(std::ceil((box[i] + kEpsilon) / res));
+    disc[i] = n[i] > 0 ? box[i] / n[i] : 1.0;
+  }
+  for (int ix = 0; ix <= n[0]; ++ix)
+    for (int iy = 0; iy <= n[1]; ++iy)
+      for (int iz = 0; iz <= n[2]; ++iz) {
+        const Eigen::Vector3d off(-0.5 * box.x() + ix * disc[0], -0.5 * box.y() + iy * disc[1],
+                                  -0.5 * box.z() + iz * disc[2]);
+        if (!lineFree(map, a + off, b + off)) return false;
+      }
+  return true;
 }
 
 long GainEvaluator::chunksFilled() const { return cache_->chunks_filled; }

@@ -11,16 +11,20 @@
 //   "supercover" (every voxel whose closed cube the segment touches; at exact
 //   edge/corner crossings all touching voxels count, so diagonal gaps in walls
 //   do not leak).
+//   v inside the sensor's vertical field of view (fov_rule, below),
+//   v inside the detector's window when one is set (setWindow; DSVP drrt.cpp gain()
+//   loops over [max(node - range, minX_), min(node + range, maxX_)), its local box).
 // Below min_effective_gain voxels the gain is 0, else count x resolution^3.
-// Differences to DSVP, on purpose: measured from the voxel centre (DSVP steps
-// from the raw node position); no VLP-16 vertical field-of-view cut (it only
-// drops |dz| = 1 voxel within ~1.1 m of the node).
+// Difference to DSVP, on purpose: offsets are measured from the voxel centre (DSVP
+// steps from the raw node position), so that the target table is fixed per resolution.
 #include "detector/map.hpp"
 
 #include <Eigen/Core>
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace explore {
@@ -30,20 +34,48 @@ struct GainParams {
   double radius = 5.0;            // m; unknown voxels within 5 m of the node
   double z_band = 0.4;            // m; and within +-0.4 m of the node's height
   double min_effective_gain = 10; // voxels; DSVP indoor 10, forest 5, garage 10 (config/worlds)
+  // Vertical field of view (DSVP rm/kSensorVertical = 30 deg, the VLP-16's). DSVP's
+  // test reads `fabs(dir[2] < horizontal * tan(fov / 2))`: the fabs is applied to the
+  // comparison, so what it computes is dz < horizontal * tan(fov / 2) (voxels below
+  // the node always pass). "code": that (default, as DSVP runs); "symmetric": the
+  // evident intent |dz| < horizontal * tan(fov / 2); "off": no test.
+  std::string fov_rule = "code";
+  double vertical_fov_deg = 30.0;
+  // Clip the counted voxels to the detector's window (DSVP's gain loop bounds).
+  bool clip_to_window = true;
 
   template <class V>
   void visit(V& v) {
     v("radius", radius);
     v("z_band", z_band);
     v("min_effective_gain", min_effective_gain);
+    v("fov_rule", fov_rule);
+    v("vertical_fov_deg", vertical_fov_deg);
+    v("clip_to_window", clip_to_window);
+  }
+};
+
+// The field-of-view rule for a target at offset (dx, dy, dz) metres from the node.
+bool gainFovAccepts(const GainParams& params, double dx, double dy, double dz);
+
+// A detector's window for the gain (x, y and z bounds; a voxel counts when its
+// centre c satisfies lo <= c < hi on every axis).
+struct GainWindow {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-1e300);
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(1e300);
+  bool contains(const Eigen::Vector3d& c) const {
+    return (c.array() >= lo.array()).all() && (c.array() < hi.array()).all();
   }
 };
 
 // Plain reference implementation: loops over every voxel in the cylinder, checks
 // visibility with a ray through the map. Returns count x resolution^3, or 0 below min.
-double referenceGain(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params);
+// `window` clips the counted voxels when params.clip_to_window (null: no window).
+double referenceGain(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params,
+                     const GainWindow* window = nullptr);
 // The unthresholded count of the reference implementation.
-long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params);
+long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const GainParams& params,
+                    const GainWindow* window = nullptr);
 
 // Voxels (integer offsets from the start voxel) on the supercover of the
 // segment from voxel centre 0 to voxel centre d, in order, start and end excluded.
@@ -74,6 +106,13 @@ class GainEvaluator {
   // since prepare()), else from the octree.
   CellState state(const OccupancyMap& map, const Eigen::Vector3d& p) const;
   bool lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // Every voxel of octomap's computeRayKeys(a, b) (start included, end excluded) is
+  // known free: volumetric_mapping's getLineStatus == kFree, as DSVP calls it.
+  bool lineFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // getLineStatusBoundingBox == kFree: the lines between the same offsets of a and b,
+  // offsets over a box of size `box` (centred on the line), all free.
+  bool boxSweepFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    const Eigen::Vector3d& box) const;
 
   // Per-window preparation: cache the map inside [box_min, box_max] (grown by the
   // gain's reach). Call again whenever the map changed; until then results for
@@ -81,6 +120,9 @@ class GainEvaluator {
   void prepare(const OccupancyMap& map, const Eigen::Vector3d& box_min, const Eigen::Vector3d& box_max);
   // Drop the cache (later calls go to the octree directly).
   void release();
+  // The detector's window, which clips the counted voxels when params.clip_to_window.
+  void setWindow(const GainWindow& window);
+  void clearWindow();
 
   // Diagnostics: chunks copied from the octree since prepare(); targets per node.
   long chunksFilled() const;
@@ -89,6 +131,7 @@ class GainEvaluator {
  private:
   struct Cache;
   GainParams params_;
+  std::optional<GainWindow> window_;
   std::unique_ptr<Cache> cache_;  // lazily built; mutable state behind const methods
 };
 

@@ -73,6 +73,7 @@ GainParams params(double min_gain = 0) {
   p.radius = 2.0;
   p.z_band = 0.4;
   p.min_effective_gain = min_gain;
+  p.fov_rule = "off";  // the analytic counts below are of the whole cylinder
   return p;
 }
 
@@ -101,6 +102,68 @@ TEST(ReferenceGain, EmptyMapCountsTheWholeCylinder) {
   GainEvaluator fast(p);
   EXPECT_EQ(fast.countVisibleUnknown(map, node), analyticTargets(0.3, 2.0, 0.4));
   EXPECT_EQ(long(fast.targetCount(0.3)), analyticTargets(0.3, 2.0, 0.4));
+}
+
+// Targets with the field-of-view test written out (tan 15 deg = 0.2679...).
+long analyticFovTargets(double res, double r, double band, bool symmetric) {
+  long n = 0;
+  const int k = int(std::ceil(r / res)) + 1;
+  const double t = std::tan(15.0 * M_PI / 180.0);
+  for (int dz = -k; dz <= k; ++dz)
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dx = -k; dx <= k; ++dx) {
+        if ((dx * dx + dy * dy + dz * dz) * res * res > r * r + 1e-9 || std::abs(dz) * res > band + 1e-9) continue;
+        const double h = std::hypot(dx, dy) * res * t, z = dz * res;
+        if (symmetric ? std::abs(z) < h : z < h) ++n;
+      }
+  return n;
+}
+
+TEST(ReferenceGain, FieldOfViewRules) {
+  OccupancyMap map(mapParams());
+  const Eigen::Vector3d node(0.1, 0.2, 0.75);
+  GainParams code = params();
+  code.fov_rule = "code";
+  GainParams sym = params();
+  sym.fov_rule = "symmetric";
+  const long n_code = analyticFovTargets(0.3, 2.0, 0.4, false);
+  const long n_sym = analyticFovTargets(0.3, 2.0, 0.4, true);
+  EXPECT_EQ(referenceCount(map, node, code), n_code);
+  EXPECT_EQ(referenceCount(map, node, sym), n_sym);
+  EXPECT_EQ(GainEvaluator(code).countVisibleUnknown(map, node), n_code);
+  EXPECT_EQ(GainEvaluator(sym).countVisibleUnknown(map, node), n_sym);
+  // DSVP's code drops only voxels above the node close to it; the evident intent
+  // drops those below too; no rule keeps all.
+  EXPECT_LT(n_sym, n_code);
+  EXPECT_LT(n_code, analyticTargets(0.3, 2.0, 0.4));
+}
+
+TEST(ReferenceGain, WindowClipsTheCountedVoxels) {
+  OccupancyMap map(mapParams());
+  const Eigen::Vector3d node(0.1, 0.2, 0.75);
+  const auto& t = map.tree();
+  const octomap::OcTreeKey c = t.coordToKey(node.x(), node.y(), node.z());
+  const double cx = t.keyToCoord(c[0]);
+  GainWindow w;
+  w.lo = Eigen::Vector3d(cx - 1e-6, -100, -100);  // the node's column and everything at larger x
+  const GainParams p = params();
+  long expected = 0;
+  const int k = int(std::ceil(2.0 / 0.3)) + 1;
+  for (int dz = -k; dz <= k; ++dz)
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dx = 0; dx <= k; ++dx)
+        if ((dx * dx + dy * dy + dz * dz) * 0.09 <= 4.0 + 1e-9 && std::abs(dz) * 0.3 <= 0.4 + 1e-9) ++expected;
+  EXPECT_EQ(referenceCount(map, node, p, &w), expected);
+  GainEvaluator fast(p);
+  fast.setWindow(w);
+  EXPECT_EQ(fast.countVisibleUnknown(map, node), expected);
+  fast.prepare(map, {-3, -3, 0}, {3, 3, 2});
+  EXPECT_EQ(fast.countVisibleUnknown(map, node), expected);
+  GainParams no_clip = p;
+  no_clip.clip_to_window = false;
+  EXPECT_EQ(referenceCount(map, node, no_clip, &w), analyticTargets(0.3, 2.0, 0.4));
+  fast.clearWindow();
+  EXPECT_EQ(fast.countVisibleUnknown(map, node), analyticTargets(0.3, 2.0, 0.4));
 }
 
 TEST(ReferenceGain, OccupiedShellHidesEverything) {
@@ -182,23 +245,31 @@ TEST(GainEvaluator, EqualsReferenceOnRandomMaps) {
     p.radius = m % 2 ? 5.0 : 3.0;
     p.z_band = 0.4;
     p.min_effective_gain = 10;
+    p.fov_rule = m % 3 == 0 ? "code" : (m % 3 == 1 ? "symmetric" : "off");
     GainEvaluator fast(p);
+    // Half of the maps with a window that cuts through the nodes' neighbourhoods.
+    GainWindow w;
+    w.lo = Eigen::Vector3d(-3.3, -5.1, -0.3);
+    w.hi = Eigen::Vector3d(4.05, 2.2, 2.0);
+    const bool clip = m >= 3;
+    if (clip) fast.setWindow(w);
     // The prepared box covers part of the nodes: both the dense and the octree path run.
     fast.prepare(map, {-4, -4, -0.5}, {3, 3, 2.0});
     std::uniform_real_distribution<double> ux(-7, 7), uz(-0.8, 2.6);
     for (int i = 0; i < 40; ++i) {
       const Eigen::Vector3d node(ux(rng), ux(rng), uz(rng));
-      const long ref = referenceCount(map, node, p);
+      const long ref = referenceCount(map, node, p, clip ? &w : nullptr);
       ASSERT_EQ(fast.countVisibleUnknown(map, node), ref) << "map " << m << " node " << node.transpose();
-      ASSERT_DOUBLE_EQ(fast.gain(map, node), referenceGain(map, node, p));
+      ASSERT_DOUBLE_EQ(fast.gain(map, node), referenceGain(map, node, p, clip ? &w : nullptr));
       ++checked;
       nonzero += ref > 0;
     }
     EXPECT_GT(fast.chunksFilled(), 0);
     // Without a prepared box (octree path only) the result is the same.
     GainEvaluator plain(p);
+    if (clip) plain.setWindow(w);
     const Eigen::Vector3d node(0.5, 0.5, 0.9);
-    EXPECT_EQ(plain.countVisibleUnknown(map, node), referenceCount(map, node, p));
+    EXPECT_EQ(plain.countVisibleUnknown(map, node), referenceCount(map, node, p, clip ? &w : nullptr));
   }
   EXPECT_EQ(checked, 240);
   EXPECT_GT(nonzero, 100);  // the comparison is not trivially 0 == 0
@@ -259,6 +330,58 @@ TEST(GainEvaluator, StateAndLineOfSightEqualTheMap) {
   EXPECT_GT(states[0], 50);
   EXPECT_GT(states[1], 50);
   EXPECT_GT(states[2], 5);
+}
+
+// lineFree against octomap's own key list (computeRayKeys: start included, end
+// excluded), every key known free; and the box sweep on a hand-built corridor.
+TEST(GainEvaluator, LineFreeEqualsComputeRayKeys) {
+  std::mt19937 rng(9);
+  int free_lines = 0, not_free = 0;
+  for (int m = 0; m < 2; ++m) {
+    OccupancyMap map(mapParams(0.3));
+    randomMap(map, rng, 0.01, 0.9 - 0.3 * m);
+    GainEvaluator fast(params());
+    fast.prepare(map, {-3, -3, 0}, {2, 2, 1.5});
+    std::uniform_real_distribution<double> ux(-5, 5), uz(-0.5, 2.3);
+    for (int i = 0; i < 400; ++i) {
+      const Eigen::Vector3d a(ux(rng), ux(rng), uz(rng));
+      const Eigen::Vector3d b = a + Eigen::Vector3d(ux(rng), ux(rng), uz(rng) - 1.0) * 0.3;
+      octomap::KeyRay ray;
+      const auto& t = map.tree();
+      ASSERT_TRUE(t.computeRayKeys(octomap::point3d(float(a.x()), float(a.y()), float(a.z())),
+                                   octomap::point3d(float(b.x()), float(b.y()), float(b.z())), ray));
+      bool expect = true;
+      for (const octomap::OcTreeKey& k : ray) {
+        const octomap::OcTreeNode* n = t.search(k);
+        if (n == nullptr || t.isNodeOccupied(n)) expect = false;
+      }
+      ASSERT_EQ(fast.lineFree(map, a, b), expect) << a.transpose() << " -> " << b.transpose();
+      (expect ? free_lines : not_free) += 1;
+    }
+  }
+  EXPECT_GT(free_lines, 50);
+  EXPECT_GT(not_free, 50);
+}
+
+TEST(GainEvaluator, BoxSweepNeedsKnownFreeAirAroundTheEdge) {
+  OccupancyMap map(mapParams(0.3));
+  // Known free air 0.3..1.5 m over x in [-1, 4], |y| < 1.
+  for (double x = -1; x < 4; x += 0.3)
+    for (double y = -1; y < 1; y += 0.3)
+      for (double z = 0.3; z < 1.5; z += 0.3) setVoxel(map, {x + 0.01, y + 0.01, z + 0.01}, false);
+  map.tree().updateInnerOccupancy();
+  GainEvaluator g(params());
+  const Eigen::Vector3d box(0.5, 0.5, 0.4), a(0.0, -0.15, 0.75), b(2.0, -0.15, 0.75);
+  EXPECT_TRUE(g.boxSweepFree(map, a, b, box));
+  // The line alone stays free when a voxel beside it becomes unknown; the box does not.
+  map.tree().deleteNode(map.tree().coordToKey(1.0, 0.25, 0.75));
+  EXPECT_TRUE(g.lineFree(map, a, b));
+  EXPECT_FALSE(g.boxSweepFree(map, a, b, box));
+  // An occupied voxel in the box blocks it too; a narrower box passes beside it.
+  setVoxel(map, {1.0, 0.25, 0.75}, true);
+  map.tree().updateInnerOccupancy();
+  EXPECT_FALSE(g.boxSweepFree(map, a, b, box));
+  EXPECT_TRUE(g.boxSweepFree(map, a, b, Eigen::Vector3d(0.1, 0.1, 0.1)));
 }
 
 }  // namespace
