@@ -1,5 +1,7 @@
 #include "detector/rrt.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,8 +28,26 @@ std::optional<Eigen::Vector2d> steer(const Eigen::Vector3d& from, const Eigen::V
   return Eigen::Vector2d(from.head<2>() + dir);
 }
 
+namespace {
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+}  // namespace
+
+WindowClock::WindowClock() : wall0_(std::chrono::steady_clock::now()), cpu0_s_(threadCpuSeconds()) {}
+
+void WindowClock::stop(WindowStats& stats) const {
+  stats.duration_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0_).count();
+  stats.cpu_ms = 1000.0 * (threadCpuSeconds() - cpu0_s_);
+}
+
 ExtendResult extend(RrtTree& tree, const LocalView& view, const Eigen::Vector2d& sample, double sample_z,
-                    const Rect& window, double z_ref, const RrtParams& params, const OrientedRect* region) {
+                    const Rect& window, double z_ref, const RrtParams& params, const OrientedRect* region,
+                    const EdgeTest* edge_test) {
   ExtendResult r;
   const int parent = tree.nearest(Eigen::Vector3d(sample.x(), sample.y(), sample_z));
   if (parent < 0) return r;
@@ -50,7 +70,7 @@ ExtendResult extend(RrtTree& tree, const LocalView& view, const Eigen::Vector2d&
     r.outcome = ExtendOutcome::OutOfBand;
     return r;
   }
-  if (!view.edgeTraversable(from, *p)) {
+  if (!view.edgeTraversable(from, *p) || (edge_test && !(*edge_test)(from, *p))) {
     r.outcome = ExtendOutcome::Blocked;
     return r;
   }
@@ -59,7 +79,24 @@ ExtendResult extend(RrtTree& tree, const LocalView& view, const Eigen::Vector2d&
   return r;
 }
 
-long RrtWindow::begin(const DetectorInput& in, const Rect& window, const std::optional<OrientedRect>& region) {
+bool RrtWindow::edgeOk(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  return in_->view.edgeTraversable(a, b) && (!box_test_ || box_test_(a, b));
+}
+
+bool RrtWindow::keepsNothing(const DetectorInput& in, const Eigen::Vector3d& root, const KeepRule& keep,
+                             const std::vector<Eigen::Vector3d>& old_nodes) const {
+  (void)in;
+  if (keep.kind != KeepRule::Kind::Graph || old_nodes.empty()) return false;
+  // pruneGraph: the old vertex nearest the robot must be close and reachable from it.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < old_nodes.size(); ++i)
+    if ((old_nodes[i] - root).squaredNorm() < (old_nodes[best] - root).squaredNorm()) best = i;
+  if ((old_nodes[best] - root).norm() > keep.max_dist_to_root) return true;
+  return !edgeOk(root, old_nodes[best]);
+}
+
+long RrtWindow::begin(const DetectorInput& in, const Rect& window, const std::optional<OrientedRect>& region,
+                      const KeepRule& keep) {
   in_ = &in;
   window_ = window;
   region_ = region;
@@ -70,38 +107,59 @@ long RrtWindow::begin(const DetectorInput& in, const Rect& window, const std::op
   const auto at = in.view.nodeAt(rp.x(), rp.y());
   const Eigen::Vector3d root = at ? *at : Eigen::Vector3d(rp.x(), rp.y(), rp.z() + sensor);
 
+  // Gain cache and window over the box and the z band nodes may take; the same cache
+  // answers the box sweep of the edge check.
+  const Eigen::Vector3d lo(window.min.x(), window.min.y(), root.z() - rrt_.window_z);
+  const Eigen::Vector3d hi(window.max.x(), window.max.y(), root.z() + rrt_.window_z);
+  gain_.prepare(in.map, lo, hi);
+  gain_.setWindow(GainWindow{lo, hi});
+  box_test_ = nullptr;
+  if (rrt_.edge_check == "box") {
+    const Eigen::Vector3d box(rrt_.edge_box_x, rrt_.edge_box_y, rrt_.edge_box_z);
+    const OccupancyMap* map = &in.map;
+    const GainEvaluator* g = &gain_;
+    box_test_ = [map, g, box](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return g->boxSweepFree(*map, a, b, box);
+    };
+  }
+
   const std::vector<Eigen::Vector3d> old_nodes = tree_.nodes();
   const std::vector<int> old_parents = tree_.parents();
   tree_.clear();
   tree_.add(root, -1);
+  const bool keep_none = keepsNothing(in, root, keep, old_nodes);
 
   // Old nodes are in insertion order, so a parent always precedes its children.
   const std::vector<double> old_gains = gains_;
   std::vector<int> remap(old_nodes.size(), -1);
   std::vector<double> kept_old_gain(1, 1.0);  // the root is always evaluated
-  for (std::size_t i = 0; i < old_nodes.size(); ++i) {
+  const bool graph = keep.kind == KeepRule::Kind::Graph;
+  for (std::size_t i = 0; i < old_nodes.size() && !keep_none; ++i) {
     const Eigen::Vector3d& o = old_nodes[i];
     if (!window.contains(o.head<2>()) || (region && !region->contains(o.head<2>()))) continue;
     const auto p = in.view.nodeAt(o.x(), o.y());  // the surface may have moved with new data
     if (!p || std::abs(p->z() - root.z()) > rrt_.window_z) continue;
+    if (graph) {
+      if ((*p - root).norm() > keep.max_node_dist) continue;
+      // addNewPrunedVertex: thinned at min_vertex_dist, no vertex far from all others.
+      const int n = tree_.nearest(*p);
+      const double d = (tree_.node(n) - *p).norm();
+      if (d < keep.min_vertex_dist || d > keep.max_edge) continue;
+    }
     int parent = -1;
     const int op = old_parents[i];
     if (op >= 0 && remap[static_cast<std::size_t>(op)] >= 0 &&
-        in.view.edgeTraversable(tree_.node(remap[static_cast<std::size_t>(op)]), *p))
+        edgeOk(tree_.node(remap[static_cast<std::size_t>(op)]), *p))
       parent = remap[static_cast<std::size_t>(op)];
     if (parent < 0) {
       const int n = tree_.nearest(*p);
-      if (n >= 0 && in.view.edgeTraversable(tree_.node(n), *p)) parent = n;
+      if (n >= 0 && edgeOk(tree_.node(n), *p)) parent = n;
     }
     if (parent < 0) continue;
     remap[i] = tree_.add(*p, parent);
     kept_old_gain.push_back(i < old_gains.size() ? old_gains[i] : 1.0);
   }
 
-  // Gain cache over the window and the z band nodes may take.
-  const Eigen::Vector3d lo(window.min.x(), window.min.y(), root.z() - rrt_.window_z);
-  const Eigen::Vector3d hi(window.max.x(), window.max.y(), root.z() + rrt_.window_z);
-  gain_.prepare(in.map, lo, hi);
   gains_.assign(tree_.size(), 0.0);
   best_gain_ = 0.0;
   for (std::size_t i = 0; i < tree_.size(); ++i) {
@@ -115,8 +173,8 @@ long RrtWindow::begin(const DetectorInput& in, const Rect& window, const std::op
 }
 
 bool RrtWindow::grow(const Eigen::Vector2d& sample) {
-  const ExtendResult r =
-      extend(tree_, in_->view, sample, root().z(), window_, root().z(), rrt_, region_ ? &*region_ : nullptr);
+  const ExtendResult r = extend(tree_, in_->view, sample, root().z(), window_, root().z(), rrt_,
+                                region_ ? &*region_ : nullptr, box_test_ ? &box_test_ : nullptr);
   if (r.outcome != ExtendOutcome::Added) return false;
   const double g = gain_.gain(in_->map, tree_.node(r.node));
   gains_.push_back(g);

@@ -9,6 +9,8 @@
 #include "detector/window_geometry.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -43,6 +45,9 @@ std::optional<Eigen::Vector2d> steer(const Eigen::Vector3d& from, const Eigen::V
 
 enum class ExtendOutcome { Added, EmptyTree, TooShort, OutsideWindow, NoSurface, OutOfBand, Blocked };
 
+// An extra edge test on top of the 2.5D view's (the RRT core's box sweep).
+using EdgeTest = std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>;
+
 struct ExtendResult {
   ExtendOutcome outcome = ExtendOutcome::EmptyTree;
   int node = -1;  // index of the new node when Added
@@ -51,9 +56,46 @@ struct ExtendResult {
 // One RRT step for a sample (x,y) at height sample_z: nearest, steer, node height
 // from the view, window and z-band checks (|z - z_ref| <= window_z), edge check.
 // With `region` (oriented windows) the new node must also lie inside it.
+// `edge_test` (optional) must also accept the edge.
 ExtendResult extend(RrtTree& tree, const LocalView& view, const Eigen::Vector2d& sample, double sample_z,
                     const Rect& window, double z_ref, const RrtParams& params,
-                    const OrientedRect* region = nullptr);
+                    const OrientedRect* region = nullptr, const EdgeTest* edge_test = nullptr);
+
+// Which nodes of the previous window a new window keeps.
+struct KeepRule {
+  enum class Kind {
+    Window,  // every node inside the new window (Ada, Alg. 2 line 1)
+    Graph,   // DSVP's pruned local graph (dual_state_graph.cpp pruneGraph/addNewPrunedVertex)
+  };
+  Kind kind = Kind::Window;
+  // Graph only, DSVP graph/* per scene (config/worlds): a node within min_vertex_dist
+  // of one already kept is dropped (kMinVertexDist: indoor 0.6, forest 1.0, garage 0.8);
+  // nothing is kept when the old node nearest the robot is farther than
+  // max_dist_to_root (kMaxDistToPrunedRoot 10 m) or its edge to the robot is blocked;
+  // nodes farther than max_node_dist from the robot go (kMaxPrunedNodeDist 15 m); a node
+  // whose nearest kept one is farther than max_edge (kMaxLongEdgeDist 6 m) goes.
+  double min_vertex_dist = 0.6;
+  double max_dist_to_root = 10.0;
+  double max_node_dist = 15.0;
+  double max_edge = 6.0;
+};
+
+// Wall and thread-CPU time of a window: measured and reported, never used for a decision.
+class WindowClock {
+ public:
+  WindowClock();
+  // Sets stats.duration_ms and stats.cpu_ms to the time since construction.
+  void stop(WindowStats& stats) const;
+
+ private:
+  std::chrono::steady_clock::time_point wall0_;
+  double cpu0_s_ = 0.0;
+};
+
+// The attempt limit shared by every detector (DSVP drrtp.cpp's loop rule).
+inline bool loopCountExceeded(long attempts, long new_nodes, long factor) {
+  return attempts > factor * (new_nodes + 1);
+}
 
 // Per-window bookkeeping common to both detectors: keep/discard, root, gains,
 // the result. A detector calls begin(), then grow() per sample, then finish().
@@ -72,7 +114,8 @@ class RrtWindow {
   // Returns N_o: the nodes present before sampling (kept + root).
   // With `region`, nodes must also lie inside that oriented rectangle (`window`
   // is then its bounding box).
-  long begin(const DetectorInput& in, const Rect& window, const std::optional<OrientedRect>& region = {});
+  long begin(const DetectorInput& in, const Rect& window, const std::optional<OrientedRect>& region = {},
+             const KeepRule& keep = {});
 
   // One sample: extend the tree; on success compute the new node's gain.
   bool grow(const Eigen::Vector2d& sample);
@@ -92,7 +135,12 @@ class RrtWindow {
   // Positions of the best frontiers of the last finished window, best first.
   std::vector<Eigen::Vector3d> bestFrontiers(std::size_t n) const;
 
+  // The edge test of this window (rrt.edge_check) between two node positions.
+  bool edgeOk(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
  private:
+  bool keepsNothing(const DetectorInput& in, const Eigen::Vector3d& root, const KeepRule& keep,
+                    const std::vector<Eigen::Vector3d>& old_nodes) const;
   RrtParams rrt_;
   GainEvaluator gain_;
   RrtTree tree_;
@@ -102,6 +150,7 @@ class RrtWindow {
   double best_gain_ = 0.0;
   long new_nodes_ = 0;
   const DetectorInput* in_ = nullptr;
+  EdgeTest box_test_;  // the box sweep of rrt.edge_check "box", bound to the window's cache
 };
 
 // Frontier list of a result (nodes other than the root with gain > 0), best first.
