@@ -1,5 +1,6 @@
-// Ada-Detector specifics: the adaptive window, tau and the attempt cap, eta_n
-// per Alg. 2 over a sequence of windows, and the oriented-window option.
+// Ada-Detector specifics: the adaptive window, Alg. 3's stop rule (tau new nodes
+// or the loop-count rule; the first version's reading by its options), eta_n per
+// Alg. 2 over a sequence of windows, the oriented-window option and the ablations.
 #include "detector/ada_detector.hpp"
 #include "detector/window_geometry.hpp"
 
@@ -48,9 +49,49 @@ TEST(AdaDetector, WindowIsTheScansBoundingRectangle) {
   EXPECT_DOUBLE_EQ(r.stats.eta_n, 1.0);  // first window: all of it is new
 }
 
-TEST(AdaDetector, FillsTheWindowToTau) {
+// The first version's reading (kept nodes count toward tau, a fixed cap): its options.
+AdaParams firstReading() {
+  AdaParams ada;
+  ada.stop_rule = "window_nodes";
+  ada.attempt_limit = "cap";
+  return ada;
+}
+
+TEST(AdaDetector, StopsAtTauNewNodesKeptNodesNotCounted) {
   World w;
   AdaParams ada;
+  ada.tau = 40;
+  auto det = makeAdaDetector(ada, RrtParams{}, GainParams{}, 2);
+  const WindowResult r = w.detect(*det, testing::poseAt(0.05, 0.05));
+  EXPECT_EQ(r.stats.successes, 40);
+  EXPECT_EQ(long(r.nodes.size()), 41);
+  EXPECT_EQ(r.stats.stop, "nodes");
+  // Standing still: the same window keeps its nodes, and still draws tau new ones
+  // (N_total starts at 0 in every window, Alg. 3 line 1).
+  const WindowResult r2 = w.detect(*det, testing::poseAt(0.05, 0.05));
+  EXPECT_GT(r2.stats.nodes_kept, 30);
+  EXPECT_EQ(r2.stats.successes, 40);
+  EXPECT_EQ(long(r2.nodes.size()), r2.stats.nodes_kept + 40);
+  EXPECT_EQ(r2.stats.stop, "nodes");
+}
+
+TEST(AdaDetector, LoopCountRuleEndsAWindow) {
+  World w;
+  AdaParams ada;
+  ada.tau = 100000;  // never reached
+  RrtParams rrt;
+  rrt.loop_count_factor = 30;
+  auto det = makeAdaDetector(ada, rrt, GainParams{}, 4);
+  const WindowResult r = w.detect(*det, testing::poseAt(0.05, 0.05));
+  EXPECT_EQ(r.stats.stop, "attempts");
+  EXPECT_GT(r.stats.successes, 5);
+  // DSVP's rule: the window ends at the first attempt count above factor x (new + 1).
+  EXPECT_EQ(r.stats.attempts, rrt.loop_count_factor * (r.stats.successes + 1) + 1);
+}
+
+TEST(AdaDetector, FirstReadingFillsTheWindowToTau) {
+  World w;
+  AdaParams ada = firstReading();
   ada.tau = 60;
   auto det = makeAdaDetector(ada, RrtParams{}, GainParams{}, 2);
   const WindowResult r = w.detect(*det, testing::poseAt(0.05, 0.05));
@@ -68,7 +109,7 @@ TEST(AdaDetector, FillsTheWindowToTau) {
 
 TEST(AdaDetector, EtaFollowsAlgorithm2AsTheRobotMoves) {
   World w;
-  AdaParams ada;
+  AdaParams ada = firstReading();
   ada.tau = 80;
   auto det = makeAdaDetector(ada, RrtParams{}, GainParams{}, 3);
   WindowResult prev = w.detect(*det, testing::poseAt(0.05, 0.05));
@@ -90,15 +131,71 @@ TEST(AdaDetector, EtaFollowsAlgorithm2AsTheRobotMoves) {
   }
 }
 
-TEST(AdaDetector, AttemptCapBoundsAWindow) {
+TEST(AdaDetector, FirstReadingAttemptCapBoundsAWindow) {
   World w;
-  AdaParams ada;
+  AdaParams ada = firstReading();
   ada.tau = 100000;  // never reached
   ada.attempt_cap = 777;
   auto det = makeAdaDetector(ada, RrtParams{}, GainParams{}, 4);
   const WindowResult r = w.detect(*det, testing::poseAt(0.05, 0.05));
   EXPECT_EQ(r.stats.attempts, 777);
   EXPECT_GT(r.stats.successes, 10);
+  EXPECT_EQ(r.stats.stop, "attempts");
+}
+
+TEST(AdaDetector, AblationsShareTheCoreAndDifferInWindowOrSampling) {
+  World w;
+  AdaParams ada;
+  ada.tau = 50;
+  AdaVariant window_only;
+  window_only.uniform_sampling = true;
+  AdaVariant sampling_only;
+  sampling_only.fixed_window = true;
+  sampling_only.fixed_half_extent = 6.0;
+  auto full = makeAdaDetector(ada, RrtParams{}, GainParams{}, 8);
+  auto win = makeAdaDetector(ada, RrtParams{}, GainParams{}, 8, window_only);
+  auto smp = makeAdaDetector(ada, RrtParams{}, GainParams{}, 8, sampling_only);
+  EXPECT_EQ(full->name(), "ada");
+  EXPECT_EQ(win->name(), "ada-window");
+  EXPECT_EQ(smp->name(), "ada-sampling");
+  w.detect(*full, testing::poseAt(0.05, 0.05));
+  w.detect(*win, testing::poseAt(0.05, 0.05));
+  const WindowResult s1 = w.detect(*smp, testing::poseAt(0.05, 0.05));
+  // ada-sampling: DSVP's fixed box around the robot.
+  EXPECT_DOUBLE_EQ(s1.window.min.x(), -5.95);
+  EXPECT_DOUBLE_EQ(s1.window.max.y(), 6.05);
+  // After a move, the adaptive window is the same for ada and ada-window; eta_n is
+  // Alg. 2's for ada and not used (NaN) for ada-window.
+  const WindowResult f2 = w.detect(*full, testing::poseAt(2.05, 0.05));
+  const WindowResult w2 = w.detect(*win, testing::poseAt(2.05, 0.05));
+  const WindowResult s2 = w.detect(*smp, testing::poseAt(2.05, 0.05));
+  EXPECT_EQ(f2.window.min, w2.window.min);
+  EXPECT_EQ(f2.window.max, w2.window.max);
+  EXPECT_FALSE(std::isnan(f2.stats.eta_n));
+  EXPECT_TRUE(std::isnan(w2.stats.eta_n));
+  EXPECT_GE(s2.stats.eta_n, 0.0);
+  EXPECT_LE(s2.stats.eta_n, 1.0);
+  for (const WindowResult* r : {&f2, &w2, &s2}) {
+    EXPECT_GT(r->stats.successes, 0);
+    EXPECT_TRUE(r->stats.successes == 50 || r->stats.stop == "attempts");
+  }
+  // The non-uniform split puts ada's new nodes mostly into the region new to the
+  // window (eta_n near 1 after a 2 m move along the corridor), uniform sampling does not.
+  auto newShare = [](const WindowResult& r, const Rect& prev) {
+    long in_new = 0;
+    for (std::size_t i = std::size_t(r.stats.nodes_kept); i < r.nodes.size(); ++i)
+      in_new += !prev.contains(r.nodes[i].head<2>());
+    return double(in_new) / double(std::max<long>(1, r.stats.successes));
+  };
+  World w3;
+  auto full3 = makeAdaDetector(ada, RrtParams{}, GainParams{}, 9);
+  auto win3 = makeAdaDetector(ada, RrtParams{}, GainParams{}, 9, window_only);
+  const Rect first = w3.detect(*full3, testing::poseAt(0.05, 0.05)).window;
+  w3.detect(*win3, testing::poseAt(0.05, 0.05));
+  const WindowResult a = w3.detect(*full3, testing::poseAt(4.05, 0.05));
+  const WindowResult b = w3.detect(*win3, testing::poseAt(4.05, 0.05));
+  EXPECT_GT(a.stats.eta_n, 0.5);
+  EXPECT_GT(newShare(a, first), newShare(b, first));
 }
 
 TEST(AdaDetector, OrientedWindowOption) {
@@ -112,7 +209,7 @@ TEST(AdaDetector, OrientedWindowOption) {
   };
   w.map.tree().clear();
   testing::buildFlatWorld(w.map, w.desc);
-  AdaParams ada;
+  AdaParams ada = firstReading();
   ada.oriented_window = true;
   auto det = makeAdaDetector(ada, RrtParams{}, GainParams{}, 5);
   AdaParams axis = ada;

@@ -23,16 +23,22 @@ struct Factory {
 
 std::vector<Factory> factories() {
   RrtParams rrt;
+  rrt.loop_count_factor = 500;
   GainParams gain;
   AdaParams ada;
-  ada.attempt_cap = 5000;
   DsvpParams dsvp;
-  dsvp.loop_count_factor = 500;
+  AdaVariant window_only;
+  window_only.uniform_sampling = true;
+  AdaVariant sampling_only;
+  sampling_only.fixed_window = true;
+  // Every detector stops once attempts > loop_count_factor x (new + 1): 501 on an
+  // empty window; DSVP without a local frontier voxel grows "once more" at 3x.
+  const long bound = rrt.loop_count_factor + 1;
   return {
-      {"ada", [=](std::uint64_t s) { return makeAdaDetector(ada, rrt, gain, s); }, ada.attempt_cap},
-      // DSVP stops after loop_count_factor * (new + 1) iterations; with no bias
-      // (no frontier) every iteration draws one point.
-      {"dsvp", [=](std::uint64_t s) { return makeDsvpDetector(dsvp, rrt, gain, s); }, dsvp.loop_count_factor + 1},
+      {"ada", [=](std::uint64_t s) { return makeAdaDetector(ada, rrt, gain, s); }, bound},
+      {"dsvp", [=](std::uint64_t s) { return makeDsvpDetector(dsvp, rrt, gain, s); }, 3 * rrt.loop_count_factor + 1},
+      {"ada-window", [=](std::uint64_t s) { return makeAdaDetector(ada, rrt, gain, s, window_only); }, bound},
+      {"ada-sampling", [=](std::uint64_t s) { return makeAdaDetector(ada, rrt, gain, s, sampling_only); }, bound},
   };
 }
 
@@ -85,6 +91,8 @@ void checkWellFormed(const WindowResult& r, const LocalView& view, const GainPar
   EXPECT_GE(s.nodes_kept, 1);
   EXPECT_DOUBLE_EQ(s.area_m2, r.window.area());
   EXPECT_GE(s.duration_ms, 0.0);
+  EXPECT_GE(s.cpu_ms, 0.0);
+  EXPECT_TRUE(s.stop == "nodes" || s.stop == "gain" || s.stop == "attempts" || s.stop == "empty") << s.stop;
   EXPECT_EQ(s.frontiers, long(r.frontiers.size()));
   // Frontiers: gain above the minimum, best first, matching the node table.
   const double min_gain = gain.min_effective_gain * res * res * res;
@@ -174,11 +182,17 @@ TEST_P(DetectorContract, NoFreeSpaceEndsWithinTheAttemptCap) {
     EXPECT_GT(r.stats.attempts, 0);
     EXPECT_EQ(r.nodes.size(), 1u);
     EXPECT_TRUE(r.frontiers.empty());
+    EXPECT_EQ(r.stats.stop, "attempts");
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Detectors, DetectorContract, ::testing::ValuesIn(factories()),
-                         [](const ::testing::TestParamInfo<Factory>& i) { return i.param.name; });
+                         [](const ::testing::TestParamInfo<Factory>& i) {
+                           std::string n = i.param.name;  // gtest names: no '-'
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace explore
