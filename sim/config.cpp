@@ -247,10 +247,34 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("gain.min_effective_gain", c.gain.min_effective_gain);
   positive("ada.tau", c.ada.tau);
   positive("ada.attempt_cap", c.ada.attempt_cap);
+  auto oneOf = [&](const char* key, const std::string& v, std::initializer_list<const char*> allowed) {
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return;
+      list += std::string(list.empty() ? "" : ", ") + a;
+    }
+    throw ConfigError(origin + ": key '" + key + "': must be one of " + list + ", got '" + v + "'");
+  };
+  oneOf("ada.stop_rule", c.ada.stop_rule, {"new_nodes", "window_nodes"});
+  oneOf("ada.attempt_limit", c.ada.attempt_limit, {"loop_count", "cap"});
+  oneOf("dsvp.keep", c.dsvp.keep, {"graph", "window"});
+  oneOf("rrt.edge_check", c.rrt.edge_check, {"box", "view"});
+  oneOf("gain.fov_rule", c.gain.fov_rule, {"code", "symmetric", "off"});
+  oneOf("episode.window_cadence", c.episode.window_cadence, {"goal", "period"});
+  positive("rrt.loop_count_factor", c.rrt.loop_count_factor);
+  nonneg("rrt.edge_box_x", c.rrt.edge_box_x);
+  nonneg("rrt.edge_box_y", c.rrt.edge_box_y);
+  nonneg("rrt.edge_box_z", c.rrt.edge_box_z);
+  positive("gain.vertical_fov_deg", c.gain.vertical_fov_deg);
+  nonneg("episode.goal_min_interval_s", c.episode.goal_min_interval_s);
+  positive("dsvp.bias_tries", c.dsvp.bias_tries);
+  positive("dsvp.frontier_resolution", c.dsvp.frontier_resolution);
+  positive("dsvp.frontier_filter", c.dsvp.frontier_filter);
+  positive("dsvp.frontier_search_box", c.dsvp.frontier_search_box);
+  nonneg("dsvp.min_vertex_dist", c.dsvp.min_vertex_dist);
   positive("dsvp.half_extent", c.dsvp.half_extent);
   unit("dsvp.bias_fraction", c.dsvp.bias_fraction);
   positive("dsvp.cutoff_new_nodes", c.dsvp.cutoff_new_nodes);
-  positive("dsvp.loop_count_factor", c.dsvp.loop_count_factor);
   positive("follower.cruise_speed", c.follower.cruise_speed);
   positive("follower.lookahead", c.follower.lookahead);
   positive("planner.stuck_time", c.planner.stuck_time);

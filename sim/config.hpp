@@ -29,14 +29,28 @@ struct EpisodeParams {
   // this disk (on the vehicle's ground plane) are put into the map once, where unknown.
   // The CMU local planner likewise treats ground without data as traversable. 0 = off.
   double start_ground_radius = 3.5;  // m
+  // And the air above that ground, up to start_air_height, within start_air_radius
+  // (DSVP drives 4 m before its first plan, interface/initX; see seedStartGround).
+  double start_air_radius = 1.0;  // m; the lowest laser reaches 0.55 m height 0.6 m out
+  double start_air_height = 1.2;  // m; above the sensor's 0.75 m plus the 0.4 m box
+  // When a detector window runs, the same for every detector: "goal" (DSVP's
+  // exploration loop: the next window once the planner's goal is reached or
+  // abandoned, at least goal_min_interval_s after the last one; interface/dtime 1 s)
+  // or "period" (every planning period, the first version's cadence).
+  std::string window_cadence = "goal";
+  double goal_min_interval_s = 1.0;  // s; DSVP interface/dtime
 
   template <class V>
   void visit(V& v) {
     v("duration_s", duration_s);
     v("planning_period_s", planning_period_s);
+    v("window_cadence", window_cadence);
+    v("goal_min_interval_s", goal_min_interval_s);
     v("snapshot_every_s", snapshot_every_s);
     v("progress_every_s", progress_every_s);
     v("start_ground_radius", start_ground_radius);
+    v("start_air_radius", start_air_radius);
+    v("start_air_height", start_air_height);
   }
 };
 

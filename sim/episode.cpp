@@ -87,8 +87,8 @@ std::string hms(double seconds) {
 // (see EpisodeParams::start_ground_radius): per column of the disk, the voxel
 // just below the vehicle's ground plane occupied and the one above free, which is
 // what LocalView reads as a surface. LiDAR data already there wins.
-void seedStartGround(OccupancyMap& map, const Pose& start, double radius) {
-  if (radius <= 0) return;
+void seedStartGround(OccupancyMap& map, const Pose& start, double radius, double air_radius, double air_height) {
+  if (radius <= 0 && air_radius <= 0) return;
   octomap::OcTree& tree = map.tree();
   const double res = tree.getResolution();
   const Eigen::Vector3d up = start.rotation() * Eigen::Vector3d::UnitZ();
@@ -98,8 +98,18 @@ void seedStartGround(OccupancyMap& map, const Pose& start, double radius) {
   for (int iy = -n; iy <= n; ++iy)
     for (int ix = -n; ix <= n; ++ix) {
       const double x = p0.x() + ix * res, y = p0.y() + iy * res;
-      if (std::hypot(x - p0.x(), y - p0.y()) > radius) continue;
+      const double r = std::hypot(x - p0.x(), y - p0.y());
+      if (r > std::max(radius, air_radius)) continue;
       const double z = p0.z() - (up.x() * (x - p0.x()) + up.y() * (y - p0.y())) / up.z();
+      // The air the vehicle's box sweeps (rrt.edge_check "box") next to the sensor is
+      // below the lowest laser within ~0.6 m of it: free where unknown, as DSVP's map
+      // has it after the initialisation motion it drives before its first plan.
+      if (r <= air_radius)
+        for (double h = 1.5 * res; h < air_height; h += res) {
+          const octomap::OcTreeKey k = tree.coordToKey(x, y, z + h);
+          if (!tree.search(k)) tree.updateNode(k, false);
+        }
+      if (r > radius) continue;
       const octomap::OcTreeKey below = tree.coordToKey(x, y, z - 0.5 * res);
       const octomap::OcTreeKey above = tree.coordToKey(x, y, z + 0.5 * res);
       if (tree.search(below) || tree.search(above)) continue;
@@ -207,6 +217,7 @@ std::string summaryToJson(const EpisodeSummary& s) {
   o << "  \"mean_attempts_per_window\": " << jsonNum(s.mean_attempts_per_window, 2) << ",\n";
   o << "  \"mean_successes_per_window\": " << jsonNum(s.mean_successes_per_window, 2) << ",\n";
   o << "  \"mean_window_ms\": " << jsonNum(s.mean_window_ms, 3) << ",\n";
+  o << "  \"mean_window_cpu_ms\": " << jsonNum(s.mean_window_cpu_ms, 3) << ",\n";
   o << "  \"mean_planner_ms\": " << jsonNum(s.mean_planner_ms, 3) << ",\n";
   o << "  \"collisions\": " << s.collisions << ",\n";
   o << "  \"collision_times_s\": [";
@@ -247,7 +258,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
   CsvWriter windows_csv(file("windows.csv"),
                         "index,time_s,attempts,successes,nodes_kept,area_m2,eta_n,frontiers,duration_ms,"
                         "detector_ms,view_ms,planner_ms,roadmap_nodes,local_frontiers,remembered_frontiers,"
-                        "has_goal,relocating");
+                        "has_goal,relocating,cpu_ms,stop");
 
   // The simulated robot. The physics step is the tick; the LiDAR and the
   // planning cycle fire every fixed number of ticks (integer counts: no drift).
@@ -300,7 +311,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
   Scan scan;
   bool have_scan = false;
   double pending_runtime_ms = 0;  // planning-cycle runtime since the last metrics row
-  double window_ms_sum = 0, planner_ms_sum = 0, attempts_sum = 0, successes_sum = 0;
+  double window_ms_sum = 0, window_cpu_ms_sum = 0, planner_ms_sum = 0, attempts_sum = 0, successes_sum = 0;
   auto last_progress = Clock::now();
   bool progress_shown = false;
 
@@ -329,7 +340,9 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
         st.lidar += secondsSince(t0);
         t0 = Clock::now();
         map.insertScan(scan);
-        if (tick == 0) seedStartGround(map, vehicle.pose(), config.episode.start_ground_radius);
+        if (tick == 0)
+          seedStartGround(map, vehicle.pose(), config.episode.start_ground_radius, config.episode.start_air_radius,
+                          config.episode.start_air_height);
         st.map_insert += secondsSince(t0);
         t0 = Clock::now();
         autonomy.observe(scan, vehicle.pose());
@@ -397,11 +410,13 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
                           num(w.duration_ms, 3) + "," + num(rec->detector_ms, 3) + "," + num(rec->view_ms, 3) +
                           "," + num(rec->planner_ms, 3) + "," + std::to_string(rec->roadmap_nodes) + "," +
                           std::to_string(rec->local_frontiers) + "," + std::to_string(rec->remembered_frontiers) +
-                          "," + (rec->has_goal ? "1" : "0") + "," + (rec->relocating ? "1" : "0"));
+                          "," + (rec->has_goal ? "1" : "0") + "," + (rec->relocating ? "1" : "0") + "," +
+                          num(w.cpu_ms, 3) + "," + w.stop);
           ++sum.windows;
           attempts_sum += w.attempts;
           successes_sum += w.successes;
           window_ms_sum += w.duration_ms;
+          window_cpu_ms_sum += w.cpu_ms;
           planner_ms_sum += rec->planner_ms;
           pending_runtime_ms += rec->detector_ms + rec->view_ms + rec->planner_ms;
           st.view += rec->view_ms / 1000.0;
@@ -456,6 +471,7 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
     sum.mean_attempts_per_window = attempts_sum / sum.windows;
     sum.mean_successes_per_window = successes_sum / sum.windows;
     sum.mean_window_ms = window_ms_sum / sum.windows;
+    sum.mean_window_cpu_ms = window_cpu_ms_sum / sum.windows;
     sum.mean_planner_ms = planner_ms_sum / sum.windows;
   }
   sum.collisions = vehicle.collisions();

@@ -29,7 +29,7 @@ class EpisodeError : public std::runtime_error {
 };
 
 struct EpisodeOptions {
-  std::string detector = "ada";  // ada | dsvp (names the run; the autonomy is built from it)
+  std::string detector = "ada";  // ada | dsvp | ada-window | ada-sampling (names the run)
   std::uint64_t seed = 1;
   std::string out_dir;           // run directory (created; must be empty unless force)
   bool force = false;            // allow a non-empty out_dir (our files in it are replaced)
@@ -69,7 +69,8 @@ struct EpisodeSummary {
   long windows = 0;
   double mean_attempts_per_window = 0;
   double mean_successes_per_window = 0;
-  double mean_window_ms = 0;
+  double mean_window_ms = 0;      // wall time of the detector's window
+  double mean_window_cpu_ms = 0;  // CPU time of the same
   double mean_planner_ms = 0;
   long collisions = 0;
   std::vector<double> collision_times_s;  // sim time of each collision event (first 100)
@@ -127,6 +128,10 @@ class Autonomy {
 // Ada-Detector or DSVP detector (by name) + ExplorationPlanner; seeds derived from `seed`.
 // `bounds` (x,y) limits where the robot may go: the local view is clipped to
 // it, so no node, frontier or goal lies outside the world's exploration bounds.
+// The detector names makeExplorationAutonomy accepts; and as one line for messages.
+const std::vector<std::string>& detectorList();
+std::string detectorNames();
+
 std::unique_ptr<Autonomy> makeExplorationAutonomy(const Config& config, const std::string& detector,
                                                   std::uint64_t seed, const Rect& bounds);
 

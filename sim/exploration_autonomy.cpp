@@ -25,6 +25,8 @@ class ExplorationAutonomy : public Autonomy {
  public:
   ExplorationAutonomy(const Config& c, std::unique_ptr<FrontierDetector> detector, const Rect& bounds)
       : detector_(std::move(detector)),
+        goal_cadence_(c.episode.window_cadence == "goal"),
+        min_interval_s_(c.episode.goal_min_interval_s),
         bounds_(bounds),
         planner_(c.planner, c.follower),
         view_(c.terrain),
@@ -44,18 +46,27 @@ class ExplorationAutonomy : public Autonomy {
     // Outside the exploration bounds nothing is valid: the forest's ground goes on
     // 5 m past them and ends in a drop.
     area = area.intersect(bounds_);
+    // The view is rebuilt every planning period whatever the cadence: the safety
+    // layer checks every command against it.
     view_.build(in.map, area, in.robot.position.z(), Eigen::Vector2d(in.robot.position.head<2>()));
     rec.view_ms = msSince(t0);
+    if (!windowDue(in.time_s)) return std::nullopt;
 
     t0 = Clock::now();
-    window_ = detector_->detect(DetectorInput{in.map, view_, in.scan, in.robot});
+    window_ = detector_->detect(DetectorInput{in.map, view_, in.scan, in.robot, explore_direction_});
     rec.detector_ms = msSince(t0);
     rec.stats = window_.stats;
     has_window_ = true;
+    last_window_s_ = in.time_s;
 
     t0 = Clock::now();
     planner_.update(window_, view_, in.robot, in.time_s);
     rec.planner_ms = msSince(t0);
+    // DSVP's exploration direction: from where the robot was to the goal it chose.
+    if (planner_.hasGoal() && planner_.stats().goal_changes > 0) {
+      const Eigen::Vector2d d = (planner_.goal() - in.robot.position).head<2>();
+      if (d.norm() > 1e-6) explore_direction_ = d.normalized();
+    }
     const PlannerStats& ps = planner_.stats();
     rec.roadmap_nodes = static_cast<long>(planner_.roadmapNodes().size());
     rec.local_frontiers = ps.local_frontiers;
@@ -83,7 +94,21 @@ class ExplorationAutonomy : public Autonomy {
   double commandSeconds() const override { return command_s_; }
 
  private:
+  // episode.window_cadence: "period" runs a window every planning period; "goal"
+  // (DSVP's exploration loop, exploration_with_graph_planner.cpp: plan, send the
+  // goal, wait dtime, then wait while the graph planner is on its way) only when
+  // the planner has no goal (reached or abandoned), at least min_interval_s after the
+  // last window.
+  bool windowDue(double time_s) const {
+    if (!goal_cadence_ || !has_window_) return true;
+    return !planner_.hasGoal() && time_s - last_window_s_ >= min_interval_s_ - 1e-9;
+  }
+
   std::unique_ptr<FrontierDetector> detector_;
+  bool goal_cadence_;
+  double min_interval_s_;
+  double last_window_s_ = 0.0;
+  std::optional<Eigen::Vector2d> explore_direction_;
   Rect bounds_;
   ExplorationPlanner planner_;
   LocalView view_;
@@ -97,16 +122,37 @@ class ExplorationAutonomy : public Autonomy {
 
 }  // namespace
 
+const std::vector<std::string>& detectorList() {
+  static const std::vector<std::string> names = {"ada", "dsvp", "ada-window", "ada-sampling"};
+  return names;
+}
+
+std::string detectorNames() {
+  std::string s;
+  for (const std::string& n : detectorList()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
 std::unique_ptr<Autonomy> makeExplorationAutonomy(const Config& c, const std::string& detector,
                                                   std::uint64_t seed, const Rect& bounds) {
   const std::uint64_t s = deriveSeed(seed, kDetectorSeedStream);
   std::unique_ptr<FrontierDetector> d;
-  if (detector == "ada")
+  if (detector == "ada") {
     d = makeAdaDetector(c.ada, c.rrt, c.gain, s);
-  else if (detector == "dsvp")
+  } else if (detector == "dsvp") {
     d = makeDsvpDetector(c.dsvp, c.rrt, c.gain, s);
-  else
-    throw EpisodeError("unknown detector '" + detector + "' (expected ada or dsvp)");
+  } else if (detector == "ada-window") {
+    AdaVariant v;
+    v.uniform_sampling = true;
+    d = makeAdaDetector(c.ada, c.rrt, c.gain, s, v);
+  } else if (detector == "ada-sampling") {
+    AdaVariant v;
+    v.fixed_window = true;
+    v.fixed_half_extent = c.dsvp.half_extent;
+    d = makeAdaDetector(c.ada, c.rrt, c.gain, s, v);
+  } else {
+    throw EpisodeError("unknown detector '" + detector + "' (expected one of " + detectorNames() + ")");
+  }
   return std::make_unique<ExplorationAutonomy>(c, std::move(d), bounds);
 }
 

@@ -208,7 +208,7 @@ EpisodeSummary explore(const std::string& detector, std::uint64_t seed, const st
 }
 
 TEST(Episode, ClosedLoopExploresTheRoomWithEachDetector) {
-  for (const std::string det : {"ada", "dsvp"}) {
+  for (const std::string det : {"ada", "dsvp", "ada-window", "ada-sampling"}) {
     const std::string d = tempDir("loop_" + det);
     const EpisodeSummary s = explore(det, 1, d);
     EXPECT_TRUE(s.status == "timeout" || s.status == "complete") << det << ": " << s.status << " " << s.reason;
@@ -220,9 +220,34 @@ TEST(Episode, ClosedLoopExploresTheRoomWithEachDetector) {
     const auto w = lines(readFile(d + "/windows.csv"));
     EXPECT_EQ(w.at(0),
               "index,time_s,attempts,successes,nodes_kept,area_m2,eta_n,frontiers,duration_ms,detector_ms,"
-              "view_ms,planner_ms,roadmap_nodes,local_frontiers,remembered_frontiers,has_goal,relocating");
+              "view_ms,planner_ms,roadmap_nodes,local_frontiers,remembered_frontiers,has_goal,relocating,cpu_ms,stop");
     EXPECT_EQ(static_cast<long>(w.size()), s.windows + 1);
   }
+}
+
+// episode.window_cadence: "period" runs a window every planning period, "goal"
+// (DSVP's) only once the goal is reached or abandoned, at least goal_min_interval_s apart.
+TEST(Episode, WindowCadenceGoalToGoalOrEveryPeriod) {
+  std::vector<double> times[2];
+  for (int k = 0; k < 2; ++k) {
+    Config c = loadRunConfig("room", "dsvp", {}, {});
+    c.episode.duration_s = 15.0;
+    c.episode.snapshot_every_s = 0;
+    c.episode.window_cadence = k == 0 ? "period" : "goal";
+    c.episode.goal_min_interval_s = 1.5;
+    EpisodeOptions o;
+    o.detector = "dsvp";
+    o.seed = 3;
+    o.out_dir = tempDir(std::string("cadence_") + c.episode.window_cadence);
+    runExploration(room(), c, o);
+    for (const std::string& t : column(readFile(o.out_dir + "/windows.csv"), 1)) times[k].push_back(std::stod(t));
+    ASSERT_GT(times[k].size(), 3u);
+  }
+  // Every period (0.5 s) while the episode runs: consecutive windows 0.5 s apart.
+  for (std::size_t i = 1; i < times[0].size(); ++i) EXPECT_NEAR(times[0][i] - times[0][i - 1], 0.5, 1e-9);
+  // Goal to goal: fewer windows, never closer than the minimum interval.
+  EXPECT_LT(times[1].size(), times[0].size());
+  for (std::size_t i = 1; i < times[1].size(); ++i) EXPECT_GE(times[1][i] - times[1][i - 1], 1.5 - 1e-9);
 }
 
 TEST(Episode, SameSeedIsByteIdenticalAnotherSeedDiffers) {
@@ -233,14 +258,14 @@ TEST(Episode, SameSeedIsByteIdenticalAnotherSeedDiffers) {
   explore("ada", 8, c, T);
   const std::string ta = readFile(a + "/trajectory.csv"), tb = readFile(b + "/trajectory.csv"),
                     tc = readFile(c + "/trajectory.csv");
-  ASSERT_GT(lines(ta).size(), 90u);
+  ASSERT_GT(lines(ta).size(), 60u);  // the room may be explored ("complete") before T
   EXPECT_EQ(ta, tb);
   EXPECT_NE(ta, tc);
   const std::string ma = readFile(a + "/metrics.csv"), mb = readFile(b + "/metrics.csv");
   for (int col : {0, 1, 2, 3, 4}) EXPECT_EQ(column(ma, col), column(mb, col)) << "metrics column " << col;
   // Counters of every window too (everything but the wall-clock durations).
   const std::string wa = readFile(a + "/windows.csv"), wb = readFile(b + "/windows.csv");
-  for (int col : {0, 1, 2, 3, 4, 5, 6, 7}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
+  for (int col : {0, 1, 2, 3, 4, 5, 6, 7, 18}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
 }
 
 }  // namespace

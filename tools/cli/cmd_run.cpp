@@ -110,7 +110,7 @@ void addRun(CLI::App& app, int& rc) {
       ->required();
   cmd->add_option("--detector", args->detector, "Frontier detector")
       ->required()
-      ->check(CLI::IsMember({"ada", "dsvp"}));
+      ->check(CLI::IsMember(detectorList()));
   cmd->add_option("--seed", args->seed, "Run seed (the run is a pure function of world, config, seed)")
       ->capture_default_str();
   cmd->add_option("--duration", args->duration, "Sim time limit in seconds (default: episode.duration_s)")
