@@ -1,13 +1,16 @@
 // explore bench: every world x detector x seed as its own `explore run` process,
 // J at a time, resumable (complete runs are kept), then Table I and the curves.
 #include "sim/bench_table.hpp"
+#include "sim/paper_table.hpp"
 #include "sim/config.hpp"
+#include "sim/episode.hpp"
 #include "tools/cli/commands.hpp"
 
 #include <sys/wait.h>
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -118,6 +121,9 @@ int runBench(const BenchOptions& o) {
   if (o.jobs < 1) throw std::runtime_error("bench: --jobs must be >= 1");
   const auto worlds = splitList(o.worlds, "worlds");
   const auto detectors = splitList(o.detectors, "detectors");
+  for (const auto& d : detectors)
+    if (std::find(detectorList().begin(), detectorList().end(), d) == detectorList().end())
+      throw std::runtime_error("bench: unknown detector '" + d + "' (expected " + detectorNames() + ")");
   const fs::path out(o.out);
   fs::create_directories(out / "runs");
   fs::create_directories(out / "logs");
@@ -194,8 +200,12 @@ int runBench(const BenchOptions& o) {
      << tableMarkdown(table);
   std::ofstream(out / "table.md") << md.str();
   std::ofstream(out / "table.csv") << tableCsv(table);
-  std::cout << "\n" << md.str() << "\nbench: wrote " << (out / "table.md").string() << " and "
-            << (out / "table.csv").string() << "\n";
+  // Beside table.md: the same runs against the paper's Table I.
+  const std::vector<PaperRow> paper = readPaperTable(sourceRoot() + "/tools/data/paper_table1.csv");
+  std::ofstream(out / "comparison.md") << "# explore bench beside the paper's Table I\n\n"
+                                       << paperComparisonMarkdown(summaries, paper, order);
+  std::cout << "\n" << md.str() << "\nbench: wrote " << (out / "table.md").string() << ", "
+            << (out / "table.csv").string() << " and " << (out / "comparison.md").string() << "\n";
 
   if (!o.no_plots && !complete_dirs.empty() && !g_interrupted) {
     const fs::path plot = fs::path(sourceRoot()) / "tools" / "plot";
@@ -220,7 +230,8 @@ void addBench(CLI::App& app, int& rc) {
   auto* cmd = app.add_subcommand(
       "bench", "Run worlds x detectors x seeds as separate processes and write Table I (table.md/csv)");
   cmd->add_option("--worlds", opt->worlds, "comma-separated world names or files")->capture_default_str();
-  cmd->add_option("--detectors", opt->detectors, "comma-separated detectors (ada, dsvp)")->capture_default_str();
+  cmd->add_option("--detectors", opt->detectors, "comma-separated detectors (" + detectorNames() + ")")
+      ->capture_default_str();
   cmd->add_option("--seeds", opt->seeds, "number of seeds per world x detector")->capture_default_str();
   cmd->add_option("--first-seed", opt->first_seed, "first seed")->capture_default_str();
   cmd->add_option("--duration", opt->duration, "sim seconds per run (default: the run's own)");
