@@ -223,9 +223,10 @@ const std::vector<TableColumn>& tableColumns() {
 }
 
 BenchTable makeBenchTable(const std::vector<RunSummary>& runs,
-                          const std::vector<std::string>& world_order) {
+                          const std::vector<std::string>& world_order, const PlannedRuns& planned) {
   std::map<std::pair<std::string, std::string>, std::vector<const RunSummary*>> groups;
   for (const auto& r : runs) groups[{r.str("world"), r.str("detector")}].push_back(&r);
+  for (const auto& p : planned) groups[p.first];  // a cell none of whose runs is complete
   const auto& cols = tableColumns();
   BenchTable t;
   for (const auto& [key, members] : groups) {
@@ -233,6 +234,8 @@ BenchTable makeBenchTable(const std::vector<RunSummary>& runs,
     row.world = key.first;
     row.detector = key.second;
     row.runs = static_cast<int>(members.size());
+    const auto pl = planned.find(key);
+    row.planned = pl == planned.end() ? 0 : pl->second;
     for (const auto& c : cols) {
       std::vector<double> v;
       for (const auto* m : members) v.push_back(m->num(c.key));
@@ -254,9 +257,9 @@ BenchTable makeBenchTable(const std::vector<RunSummary>& runs,
   });
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
     const TableRow& a = t.rows[i];
-    if (a.detector != "ada") continue;
+    if (a.detector != "ada" || a.runs == 0) continue;
     for (const auto& d : t.rows) {
-      if (d.world != a.world || d.detector != "dsvp") continue;
+      if (d.world != a.world || d.detector != "dsvp" || d.runs == 0) continue;
       RatioRow rr;
       rr.world = a.world;
       for (std::size_t c = 0; c < cols.size(); ++c) {
@@ -281,7 +284,9 @@ std::string tableMarkdown(const BenchTable& t) {
   for (std::size_t i = 0; i < cols.size(); ++i) o << "---|";
   o << "\n";
   for (const auto& r : t.rows) {
-    o << "| " << r.world << " | " << r.detector << " | " << r.runs << " |";
+    o << "| " << r.world << " | " << r.detector << " | " << r.runs;
+    if (r.planned > r.runs) o << " of " << r.planned;  // some runs of the cell are not complete
+    o << " |";
     for (std::size_t c = 0; c < cols.size(); ++c)
       o << " " << fmt(r.cells[c].mean, cols[c].decimals) << " +- "
         << fmt(r.cells[c].std, cols[c].decimals) << " |";
@@ -307,7 +312,7 @@ std::string tableCsv(const BenchTable& t) {
   std::ostringstream o;
   o << "world,detector,runs";
   for (const auto& c : cols) o << "," << c.key << "_mean," << c.key << "_std";
-  o << "\n";
+  o << ",runs_planned\n";  // last, so that the columns before it keep their places
   auto full = [](double v) {
     if (!std::isfinite(v)) return std::string("nan");
     char buf[64];
@@ -317,12 +322,12 @@ std::string tableCsv(const BenchTable& t) {
   for (const auto& r : t.rows) {
     o << r.world << "," << r.detector << "," << r.runs;
     for (const auto& cell : r.cells) o << "," << full(cell.mean) << "," << full(cell.std);
-    o << "\n";
+    o << "," << std::max(r.planned, r.runs) << "\n";
   }
   for (const auto& r : t.ratios) {
     o << r.world << ",ada/dsvp,";
     for (double v : r.ratios) o << "," << full(v) << ",";
-    o << "\n";
+    o << ",\n";
   }
   return o.str();
 }

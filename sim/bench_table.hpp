@@ -49,7 +49,8 @@ const std::vector<TableColumn>& tableColumns();
 struct TableRow {
   std::string world;
   std::string detector;
-  int runs = 0;
+  int runs = 0;                // complete runs, the ones tabled
+  int planned = 0;             // runs the bench asked for (0: not known, taken as `runs`)
   std::vector<MeanStd> cells;  // one per tableColumns()
 };
 
@@ -64,8 +65,12 @@ struct BenchTable {
 };
 
 // Groups summaries by (world, detector). `world_order` sorts worlds (others follow by name).
+// `planned` holds the runs asked for per (world, detector), so that the table says how
+// many of each cell are complete; a planned cell without any complete run gets a row too.
+using PlannedRuns = std::map<std::pair<std::string, std::string>, int>;
 BenchTable makeBenchTable(const std::vector<RunSummary>& runs,
-                          const std::vector<std::string>& world_order = {});
+                          const std::vector<std::string>& world_order = {},
+                          const PlannedRuns& planned = {});
 
 std::string tableMarkdown(const BenchTable& table);
 std::string tableCsv(const BenchTable& table);

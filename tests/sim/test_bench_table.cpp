@@ -57,8 +57,36 @@ TEST(BenchTable, GroupsByWorldAndDetectorWithRatios) {
             "explored_volume_m3_mean,explored_volume_m3_std,traveled_m_mean,traveled_m_std,"
             "mean_attempts_per_window_mean,mean_attempts_per_window_std,"
             "mean_successes_per_window_mean,mean_successes_per_window_std,"
-            "mean_window_ms_mean,mean_window_ms_std");
+            "mean_window_ms_mean,mean_window_ms_std,runs_planned");
   EXPECT_NE(csv.find("corridor,ada,2,2,1.414213562,20,14.14213562,nan,nan"), std::string::npos) << csv;
+}
+
+// A bench that asked for more runs than are complete says so per cell, and a cell
+// with no complete run is still a row (and takes no part in a ratio).
+TEST(BenchTable, PlannedRunsSayHowManyOfEachCellAreComplete) {
+  const std::vector<RunSummary> runs = {summary("corridor", "ada", 1.0, 10.0),
+                                        summary("corridor", "dsvp", 2.0, 20.0),
+                                        summary("corridor", "dsvp", 4.0, 40.0)};
+  const BenchTable t = makeBenchTable(
+      runs, {"corridor"},
+      {{{"corridor", "ada"}, 2}, {{"corridor", "dsvp"}, 2}, {{"forest", "ada"}, 2}});
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0].detector, "dsvp");
+  EXPECT_EQ(t.rows[0].runs, 2);
+  EXPECT_EQ(t.rows[1].runs, 1);
+  EXPECT_EQ(t.rows[1].planned, 2);
+  EXPECT_EQ(t.rows[2].world, "forest");
+  EXPECT_EQ(t.rows[2].runs, 0);
+  EXPECT_TRUE(std::isnan(t.rows[2].cells[0].mean));
+  ASSERT_EQ(t.ratios.size(), 1u);
+  EXPECT_EQ(t.ratios[0].world, "corridor");
+  const std::string md = tableMarkdown(t);
+  EXPECT_NE(md.find("| corridor | dsvp | 2 | 3.00 +- 1.41 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| corridor | ada | 1 of 2 | 1.00 +- 0.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| forest | ada | 0 of 2 | nan +- nan |"), std::string::npos) << md;
+  const std::string csv = tableCsv(t);
+  EXPECT_NE(csv.find("\ncorridor,ada,1,1,0,10,0,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("nan,nan,2\nforest,ada,0,nan,nan,"), std::string::npos) << csv;
 }
 
 TEST(BenchTable, FixtureTableIsTheMeanOfTheSummaries) {
