@@ -2,6 +2,7 @@
 // J at a time, resumable (complete runs are kept), then Table I and the curves.
 #include "sim/bench_table.hpp"
 #include "sim/config.hpp"
+#include "tools/cli/bench_slurm.hpp"
 #include "tools/cli/commands.hpp"
 
 #include <sys/wait.h>
@@ -35,6 +36,8 @@ struct BenchOptions {
   std::string config;
   std::vector<std::string> sets;
   bool no_plots = false;
+  std::string backend = "local";
+  SlurmOptions slurm;
 };
 
 struct Job {
@@ -116,9 +119,18 @@ int runBench(const BenchOptions& o) {
   if (o.out.empty()) throw std::runtime_error("bench: --out is required");
   if (o.seeds < 1) throw std::runtime_error("bench: --seeds must be >= 1");
   if (o.jobs < 1) throw std::runtime_error("bench: --jobs must be >= 1");
+  const bool slurm = o.backend == "slurm";
+  if (!slurm && o.backend != "local")
+    throw std::runtime_error("bench: unknown --backend '" + o.backend + "' (local or slurm)");
+  if (o.slurm.array_limit < 0) throw std::runtime_error("bench: --array-limit must be >= 0");
+  if (!slurm && (!o.slurm.partition.empty() || !o.slurm.time_limit.empty() || !o.slurm.args.empty() ||
+                 o.slurm.array_limit != 0 || o.slurm.no_wait))
+    throw std::runtime_error("bench: --partition, --time-limit, --slurm-arg, --array-limit and "
+                             "--no-wait need --backend slurm");
   const auto worlds = splitList(o.worlds, "worlds");
   const auto detectors = splitList(o.detectors, "detectors");
-  const fs::path out(o.out);
+  // Slurm's tasks start elsewhere: they get absolute paths.
+  const fs::path out = slurm ? fs::absolute(o.out) : fs::path(o.out);
   fs::create_directories(out / "runs");
   fs::create_directories(out / "logs");
 
@@ -135,8 +147,12 @@ int runBench(const BenchOptions& o) {
   for (const auto& j : all)
     if (!runComplete(j.dir.string())) todo.push_back(j);
   std::cout << "bench: " << all.size() << " runs, " << all.size() - todo.size()
-            << " already complete, " << todo.size() << " to run, " << o.jobs << " at a time\n"
-            << std::flush;
+            << " already complete, " << todo.size() << " to run";
+  if (slurm)
+    std::cout << " on Slurm\n";
+  else
+    std::cout << ", " << o.jobs << " at a time\n";
+  std::cout << std::flush;
 
   const std::string exe = todo.empty() ? std::string() : selfExe();
   auto old_int = std::signal(SIGINT, onSignal);
@@ -144,6 +160,23 @@ int runBench(const BenchOptions& o) {
   std::map<pid_t, std::pair<Job, std::chrono::steady_clock::time_point>> running;
   std::size_t next = 0, done = 0;
   int failed = 0;
+  if (slurm) {
+    BenchOptions abs = o;
+    if (!abs.config.empty()) abs.config = fs::absolute(abs.config).string();
+    std::vector<SlurmRun> runs;
+    for (const auto& j : todo) {
+      auto argv = runArgs(exe, j, abs);
+      // A task may start after an earlier attempt left files (a requeue after a node failure).
+      if (argv.back() != "--force") argv.push_back("--force");
+      runs.push_back({j.name, j.dir, j.log, argv});
+    }
+    const SlurmResult r = runOnSlurm(out, runs, o.slurm, g_interrupted);
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+    if (!r.collected) return r.interrupted ? 130 : 0;  // submitted, or still running: tables later
+    failed = r.failed;
+    next = todo.size();  // nothing for the local loop
+  }
   while ((next < todo.size() && !g_interrupted) || !running.empty()) {
     while (!g_interrupted && next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
       const Job& j = todo[next++];
@@ -183,7 +216,23 @@ int runBench(const BenchOptions& o) {
     }
   std::vector<std::string> order;
   for (const auto& w : worlds) order.push_back(worldTag(w));
-  const BenchTable table = makeBenchTable(summaries, order);
+  // Runs asked for per cell, under the world name the summaries use (a world file's
+  // own name may differ from its stem), so the table says how many are complete.
+  std::map<std::string, std::string> world_name;
+  for (const auto& s : summaries)
+    world_name[worldTag(s.str("world"))] = s.str("world");
+  for (const auto& s : summaries) {
+    const auto slash = s.path.rfind("/runs/");
+    if (slash == std::string::npos) continue;
+    const std::string run = s.path.substr(slash + 6, s.path.find('/', slash + 6) - slash - 6);
+    world_name[run.substr(0, run.find("-" + s.str("detector") + "-seed"))] = s.str("world");
+  }
+  PlannedRuns planned;
+  for (const auto& j : all) {
+    const auto wn = world_name.find(worldTag(j.world));
+    ++planned[{wn == world_name.end() ? worldTag(j.world) : wn->second, j.detector}];
+  }
+  const BenchTable table = makeBenchTable(summaries, order, planned);
   std::ostringstream md;
   md << "# explore bench\n\nworlds " << o.worlds << "; detectors " << o.detectors << "; seeds "
      << o.first_seed << ".." << o.first_seed + o.seeds - 1;
@@ -229,6 +278,16 @@ void addBench(CLI::App& app, int& rc) {
   cmd->add_option("--config", opt->config, "config file passed to every run");
   cmd->add_option("--set", opt->sets, "key=value passed to every run (repeatable)");
   cmd->add_flag("--no-plots", opt->no_plots, "do not call tools/plot");
+  cmd->add_option("--backend", opt->backend,
+                  "local: processes on this machine; slurm: one Slurm job array (the bench "
+                  "directory must be on a filesystem the nodes share)")
+      ->capture_default_str();
+  cmd->add_option("--partition", opt->slurm.partition, "slurm: partition to submit to");
+  cmd->add_option("--time-limit", opt->slurm.time_limit, "slurm: time limit per run (sbatch --time)");
+  cmd->add_option("--slurm-arg", opt->slurm.args,
+                  "slurm: extra sbatch argument, e.g. --slurm-arg=--account=X (repeatable)");
+  cmd->add_option("--array-limit", opt->slurm.array_limit, "slurm: runs at a time (0: no limit)");
+  cmd->add_flag("--no-wait", opt->slurm.no_wait, "slurm: submit and return; rerun to collect");
   cmd->callback([opt, &rc] {
     try {
       rc = runBench(*opt);
