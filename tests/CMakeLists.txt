@@ -29,3 +29,8 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/smoke/CMakeLists.txt)
   add_subdirectory(smoke)
 endif()
+
+# explore bench through a real single-node Slurm (needs root, label slurm).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/slurm/CMakeLists.txt)
+  add_subdirectory(slurm)
+endif()
