@@ -22,9 +22,10 @@ struct Result {
   std::string out;
 };
 
-Result run(const std::string& args) {
+// `env`: shell variable assignments for the command, e.g. "PATH=/x".
+Result run(const std::string& args, const std::string& env = "") {
   Result r{-1, ""};
-  FILE* p = popen((kExplore + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = popen((env + " " + kExplore + " " + args + " 2>&1").c_str(), "r");
   if (!p) return r;
   char buf[4096];
   std::size_t n;
@@ -68,7 +69,7 @@ TEST(Bench, ReusesCompleteRunsAndTablesTheirMeans) {
   ASSERT_TRUE(fs::exists(d / "table.md"));
   for (const char* det : {"ada", "dsvp"}) {
     const auto row = csvRow(d / "table.csv", std::string("corridor,") + det + ",");
-    ASSERT_EQ(row.size(), 3 + 2 * explore::tableColumns().size()) << det;
+    ASSERT_EQ(row.size(), 4 + 2 * explore::tableColumns().size()) << det;  // + runs_planned
     EXPECT_EQ(row[2], "2");
     const auto a = explore::readSummaryJson((d / "runs" / ("corridor-" + std::string(det) + "-seed1") / "summary.json").string());
     const auto b = explore::readSummaryJson((d / "runs" / ("corridor-" + std::string(det) + "-seed2") / "summary.json").string());
@@ -125,7 +126,7 @@ TEST(Bench, EndToEndWithRealRuns) {
   EXPECT_EQ(s[0].str("seed"), "1");
   EXPECT_EQ(s[1].str("seed"), "2");
   const auto row = csvRow(d / "table.csv", "corridor,ada,");
-  ASSERT_EQ(row.size(), 3 + 2 * explore::tableColumns().size());
+  ASSERT_EQ(row.size(), 4 + 2 * explore::tableColumns().size());  // + runs_planned
   EXPECT_EQ(row[2], "2");
   for (std::size_t c = 0; c < explore::tableColumns().size(); ++c) {
     const std::string& key = explore::tableColumns()[c].key;
@@ -145,6 +146,110 @@ TEST(Bench, BadOptionsAreErrors) {
   EXPECT_NE(run("bench --jobs 0 --out " + d.string()).rc, 0);
   EXPECT_NE(run("bench --worlds , --out " + d.string()).rc, 0);
   EXPECT_NE(run("bench --seeds 2").rc, 0);  // --out is required
+  const Result backend = run("bench --backend pbs --out " + d.string());
+  EXPECT_EQ(backend.rc, 1);
+  EXPECT_NE(backend.out.find("explore: error: bench: unknown --backend 'pbs' (local or slurm)"), std::string::npos)
+      << backend.out;
+  const Result local = run("bench --no-wait --out " + d.string());
+  EXPECT_EQ(local.rc, 1);
+  EXPECT_NE(local.out.find("need --backend slurm"), std::string::npos) << local.out;
+  EXPECT_NE(run("bench --backend slurm --array-limit -1 --out " + d.string()).rc, 0);
+}
+
+TEST(Bench, SlurmWithoutSbatchIsAnError) {
+  const fs::path d = fs::path(EXPLORE_BINARY_DIR) / "tests" / "bench_no_sbatch";
+  fs::remove_all(d);
+  const Result r = run("bench --backend slurm --worlds corridor --detectors ada --seeds 1 --no-plots --out " +
+                       d.string(), "PATH=" + (d / "no-such-dir").string());
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("explore: error: bench: sbatch not found on PATH: --backend slurm needs Slurm's"),
+            std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "runs/corridor-ada-seed1/summary.json"));
+}
+
+// Slurm's client commands stood in for by scripts: sbatch runs the array's tasks
+// one after the other through the generated job script, as a node would, and
+// there is neither sacct nor scontrol, so a task's end is read from the exit
+// code the job script writes. This checks the job script, the task list, what
+// sbatch is given, the failure report, --no-wait and the collection by a rerun,
+// without a cluster (tests/slurm has the real one).
+TEST(Bench, SlurmBackendThroughStandInCommands) {
+  const fs::path d = benchWithFixture("bench_slurm_standin");
+  const fs::path bin = d / "bin";
+  fs::create_directories(bin);
+  auto script = [&](const char* name, const std::string& text) {
+    std::ofstream(bin / name) << "#!/bin/bash\n" << text;
+    fs::permissions(bin / name, fs::perms::owner_all);
+  };
+  script("sbatch", R"(echo "$@" >> "$(dirname "$0")/sbatch.args"
+id=$(( $(cat "$(dirname "$0")/next-id" 2>/dev/null || echo 42) ))
+echo $((id + 1)) > "$(dirname "$0")/next-id"
+for a in "$@"; do case $a in --output=*) out=${a#--output=} ;; esac; done
+script=${@: -2:1}
+tasks=${@: -1}
+n=$(wc -l < "$tasks")
+for ((i = 0; i < n; i++)); do
+  log=${out//%A/$id}
+  SLURM_ARRAY_JOB_ID=$id SLURM_ARRAY_TASK_ID=$i "$script" "$tasks" > "${log//%a/$i}" 2>&1
+done
+echo "$id;cluster"
+)");
+  script("squeue", "exit 0\n");  // nothing is left in the queue
+  script("sacct", "echo 'Slurm accounting storage is disabled' >&2; exit 1\n");
+  script("scontrol", "exit 1\n");
+  const std::string env = "PATH=" + bin.string() + ":/usr/bin:/bin";
+  // Seeds 1 and 2 are the complete fixture runs; seed 3 fails at its unknown config key.
+  const std::string args = "bench --backend slurm --worlds corridor --detectors ada --seeds 3 --no-plots "
+                           "--set no_such_section.no_such_key=1 --partition part1 --time-limit 0:10:00 "
+                           "--slurm-arg=--account=acc1 --array-limit 3 --out " + d.string();
+
+  const Result submit = run(args + " --no-wait", env);
+  EXPECT_EQ(submit.rc, 0) << submit.out;
+  EXPECT_NE(submit.out.find("3 runs, 2 already complete, 1 to run on Slurm"), std::string::npos) << submit.out;
+  EXPECT_NE(submit.out.find("submitted 1 run as Slurm job 42 (array 0-0%3, partition part1)"), std::string::npos)
+      << submit.out;
+  EXPECT_NE(submit.out.find("rerun the same command to collect"), std::string::npos) << submit.out;
+  EXPECT_FALSE(fs::exists(d / "table.md"));  // nothing collected yet
+  std::ifstream sb(bin / "sbatch.args");
+  std::string sbatch_args;
+  std::getline(sb, sbatch_args);
+  for (const std::string& a : std::vector<std::string>{"--parsable", "--array=0-0%3", "--partition=part1", "--time=0:10:00",
+           "--account=acc1", "--output=" + (d / "logs").string() + "/slurm-%A_%a.log",
+           (d / "slurm/job.sh").string() + " " + (d / "slurm/tasks-1.txt").string()})
+    EXPECT_NE(sbatch_args.find(a), std::string::npos) << a << " not in: " << sbatch_args;
+  std::ifstream tl(d / "slurm/tasks-1.txt");
+  std::string task;
+  std::getline(tl, task);
+  const std::string head = "corridor-ada-seed3\t" + (d / "runs/corridor-ada-seed3").string() + "\t" +
+                           (d / "logs/corridor-ada-seed3.log").string() + "\t/";
+  EXPECT_EQ(task.rfind(head, 0), 0u) << task;
+  EXPECT_NE(task.find("\trun\t--world\tcorridor\t--detector\tada\t--seed\t3\t"), std::string::npos) << task;
+  EXPECT_NE(task.find("\t--force"), std::string::npos) << task;
+
+  // The rerun collects job 42 (its task failed), submits the failed run again as 43.
+  const Result collect = run(args, env);
+  EXPECT_EQ(collect.rc, 1) << collect.out;
+  const std::string report = "corridor-ada-seed3 FAILED (ENDED, exit 1): ";
+  EXPECT_NE(collect.out.find("collecting Slurm job 42 (submitted earlier for this bench)"), std::string::npos)
+      << collect.out;
+  const auto first = collect.out.find("[1/1] " + report);
+  ASSERT_NE(first, std::string::npos) << collect.out;
+  EXPECT_NE(collect.out.find("no_such_section", first), std::string::npos) << collect.out;  // the run's last line
+  EXPECT_NE(collect.out.find("(log " + (d / "logs/corridor-ada-seed3.log").string() + "; Slurm's log " +
+                             (d / "logs/slurm-42_0.log").string() + ")"),
+            std::string::npos)
+      << collect.out;
+  EXPECT_NE(collect.out.find("submitted 1 run as Slurm job 43"), std::string::npos) << collect.out;
+  EXPECT_NE(collect.out.find("Slurm job 43: 0 pending, 0 running, 0 done, 1 failed"), std::string::npos)
+      << collect.out;
+  EXPECT_TRUE(fs::exists(d / "slurm/exit/43_0"));
+  const auto row = csvRow(d / "table.csv", "corridor,ada,");
+  ASSERT_FALSE(row.empty());
+  EXPECT_EQ(row[2], "2");
+  EXPECT_EQ(row.back(), "3");  // runs_planned
+  std::ifstream md(d / "table.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| corridor | ada | 2 of 3 |"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -171,9 +171,11 @@ int runBench(const BenchOptions& o) {
       runs.push_back({j.name, j.dir, j.log, argv});
     }
     const SlurmResult r = runOnSlurm(out, runs, o.slurm, g_interrupted);
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-    if (!r.collected) return r.interrupted ? 130 : 0;  // submitted, or still running: tables later
+    if (!r.collected) {  // submitted, or still running: the tables come with the collection
+      std::signal(SIGINT, old_int);
+      std::signal(SIGTERM, old_term);
+      return r.interrupted ? 130 : 0;
+    }
     failed = r.failed;
     next = todo.size();  // nothing for the local loop
   }
@@ -209,24 +211,17 @@ int runBench(const BenchOptions& o) {
 
   std::vector<RunSummary> summaries;
   std::vector<std::string> complete_dirs;
+  // The world name the summaries use, per world tag: a world file's own name may
+  // differ from its stem. The runs asked for are counted under it.
+  std::map<std::string, std::string> world_name;
   for (const auto& j : all)
     if (runComplete(j.dir.string())) {
       summaries.push_back(readSummaryJson((j.dir / "summary.json").string()));
       complete_dirs.push_back(j.dir.string());
+      world_name[worldTag(j.world)] = summaries.back().str("world");
     }
   std::vector<std::string> order;
   for (const auto& w : worlds) order.push_back(worldTag(w));
-  // Runs asked for per cell, under the world name the summaries use (a world file's
-  // own name may differ from its stem), so the table says how many are complete.
-  std::map<std::string, std::string> world_name;
-  for (const auto& s : summaries)
-    world_name[worldTag(s.str("world"))] = s.str("world");
-  for (const auto& s : summaries) {
-    const auto slash = s.path.rfind("/runs/");
-    if (slash == std::string::npos) continue;
-    const std::string run = s.path.substr(slash + 6, s.path.find('/', slash + 6) - slash - 6);
-    world_name[run.substr(0, run.find("-" + s.str("detector") + "-seed"))] = s.str("world");
-  }
   PlannedRuns planned;
   for (const auto& j : all) {
     const auto wn = world_name.find(worldTag(j.world));
@@ -273,7 +268,7 @@ void addBench(CLI::App& app, int& rc) {
   cmd->add_option("--seeds", opt->seeds, "number of seeds per world x detector")->capture_default_str();
   cmd->add_option("--first-seed", opt->first_seed, "first seed")->capture_default_str();
   cmd->add_option("--duration", opt->duration, "sim seconds per run (default: the run's own)");
-  cmd->add_option("--jobs,-j", opt->jobs, "runs at a time")->capture_default_str();
+  cmd->add_option("--jobs,-j", opt->jobs, "runs at a time (local backend)")->capture_default_str();
   cmd->add_option("--out", opt->out, "bench directory (runs/, logs/, table.md, table.csv, plots/)")->required();
   cmd->add_option("--config", opt->config, "config file passed to every run");
   cmd->add_option("--set", opt->sets, "key=value passed to every run (repeatable)");
