@@ -27,7 +27,10 @@ fail() {
   local d=$1
   shift
   echo "local-cluster: $*" >&2
-  [ -f "$d/munge/munged.log" ] && tail -n 5 "$d/munge/munged.log" >&2
+  local f
+  for f in "$d/munge/munged.log" "$d/log/slurmctld.log" "$d/log/slurmd.log"; do
+    [ -s "$f" ] && { echo "--- $f" >&2; tail -n 10 "$f" >&2; }
+  done
   stop "$d" >/dev/null 2>&1 || true
   exit 1
 }
@@ -141,8 +144,8 @@ EOF
   slurmctld -f "$SLURM_CONF" || fail "$d" "slurmctld did not start (log: $d/log/slurmctld.log)"
   slurmd -f "$SLURM_CONF" -N "$host" || fail "$d" "slurmd did not start (log: $d/log/slurmd.log)"
 
-  local i state=""
-  for i in $(seq 1 60); do
+  local state=""
+  for _ in $(seq 1 60); do
     state=$(sinfo -h -n "$host" -o %T 2>/dev/null || true)
     case "$state" in idle*) break ;; esac
     sleep 1
@@ -164,10 +167,22 @@ stop() {
   [ -n "$d" ] || die "usage: $0 stop DIR"
   [ -d "$d" ] || { log "$d: no such directory, nothing to stop"; return 0; }
   [ -e "$d/.explore-local-cluster" ] || die "$d was not made by $0 start; not touching it"
-  local pids p i alive
+  local pids p alive jobs
+  # Jobs first: their processes (under slurmstepd) would outlive slurmd.
+  if [ -s "$d/run/slurmctld.pid" ]; then
+    jobs=$(SLURM_CONF="$d/slurm.conf" squeue -h -o %A 2>/dev/null | sort -u || true)
+    if [ -n "$jobs" ]; then
+      # shellcheck disable=SC2086
+      SLURM_CONF="$d/slurm.conf" scancel $jobs 2>/dev/null || true
+      for _ in $(seq 1 50); do
+        [ -z "$(SLURM_CONF="$d/slurm.conf" squeue -h -o %A 2>/dev/null)" ] && break
+        sleep 0.2
+      done
+    fi
+  fi
   pids=$(pids_of "$d")
   for p in $pids; do kill "$p" 2>/dev/null || true; done
-  for i in $(seq 1 50); do
+  for _ in $(seq 1 50); do
     alive=0
     for p in $pids; do kill -0 "$p" 2>/dev/null && alive=1; done
     [ $alive -eq 0 ] && break

@@ -37,7 +37,7 @@ trap '"$HERE/local-cluster.sh" stop "$CLUSTER" || true' EXIT
 "$HERE/local-cluster.sh" start "$CLUSTER" > /dev/null
 export SLURM_CONF=$CLUSTER/slurm.conf
 
-BENCH=(bench --worlds corridor --detectors ada,dsvp --seeds 2 --duration 60)
+BENCH=(bench --worlds corridor --detectors "ada,dsvp" --seeds 2 --duration 60)
 LOCAL=$WORK/local
 SLURM=$WORK/slurm
 SLURM_ARGS=(--backend slurm --array-limit 2 --out "$SLURM")
