@@ -171,11 +171,16 @@ fs::path collectedMark(const fs::path& bench, const std::string& id) {
   return stateDir(bench) / ("collected-" + id);
 }
 
+struct TaskState {
+  std::string state;   // PENDING, RUNNING, COMPLETING, ...
+  std::string reason;  // why it is pending (Resources, Priority, ReqNodeNotAvail, ...)
+};
+
 // The array's tasks still known to squeue (pending, running, completing), by task id.
 // nullopt when squeue fails for another reason than the job being gone.
-std::optional<std::map<int, std::string>> activeTasks(const Job& job, const fs::path& script) {
-  const Output o = capture({"squeue", "-h", "-r", "-j", job.id, "-o", "%K|%T|%o"});
-  std::map<int, std::string> active;
+std::optional<std::map<int, TaskState>> activeTasks(const Job& job, const fs::path& script) {
+  const Output o = capture({"squeue", "-h", "-r", "-j", job.id, "-o", "%K|%T|%r|%o"});
+  std::map<int, TaskState> active;
   if (o.rc != 0) {
     // A job that has left the controller's memory is reported as an invalid id.
     if (o.err.find("Invalid job id") != std::string::npos) return active;
@@ -191,11 +196,11 @@ std::optional<std::map<int, std::string>> activeTasks(const Job& job, const fs::
     while (std::getline(ss, c, '|')) f.push_back(c);
     // A job id of another bench (ids restart with a new controller) is not ours:
     // ours runs this bench's job script (squeue shows it with its arguments).
-    if (f.size() < 3 || f[2].rfind(script.string(), 0) != 0) continue;
+    if (f.size() < 4 || f[3].rfind(script.string(), 0) != 0) continue;
     char* end = nullptr;
     const long idx = std::strtol(f[0].c_str(), &end, 10);
     if (end == f[0].c_str()) continue;
-    active[static_cast<int>(idx)] = f[1];
+    active[static_cast<int>(idx)] = {f[1], f[2]};
   }
   return active;
 }
@@ -246,7 +251,14 @@ bool follow(const fs::path& bench, const Job& job, const SlurmOptions& o,
     } else {
       squeue_failures = 0;
       int pending = 0, running = 0;
-      for (const auto& [idx, state] : *active) (state == "PENDING" ? pending : running)++;
+      std::string reason;  // of the first pending task: a stuck array says why
+      for (const auto& [idx, t] : *active) {
+        if (t.state != "PENDING") {
+          ++running;
+        } else if (pending++ == 0) {
+          reason = t.reason;
+        }
+      }
       for (std::size_t i = 0; i < n; ++i) {
         const int idx = static_cast<int>(i);
         if (active->count(idx) || ended.count(idx)) continue;
@@ -270,7 +282,9 @@ bool follow(const fs::path& bench, const Job& job, const SlurmOptions& o,
         }
       }
       std::ostringstream p;
-      p << "bench: Slurm job " << job.id << ": " << pending << " pending, " << running
+      p << "bench: Slurm job " << job.id << ": " << pending << " pending";
+      if (pending && !reason.empty() && reason != "None") p << " (" << reason << ")";
+      p << ", " << running
         << " running, " << ok << " done, " << bad << " failed";
       if (p.str() != last_progress) {
         last_progress = p.str();
