@@ -252,4 +252,32 @@ echo "$id;cluster"
   EXPECT_NE(text.find("| corridor | ada | 2 of 3 |"), std::string::npos) << text;
 }
 
+// On a shared filesystem a node's new files can show late on the submitting host:
+// a task that Slurm says COMPLETED with exit 0 is given time for its run to appear
+// instead of being reported as failed. Here sbatch starts the task a moment after
+// it returns, and scontrol says COMPLETED from the start.
+TEST(Bench, SlurmTaskThatEndedWellIsGivenTimeToShowItsRun) {
+  const fs::path d = benchWithFixture("bench_slurm_late");
+  const fs::path bin = d / "bin";
+  fs::create_directories(bin);
+  auto script = [&](const char* name, const std::string& text) {
+    std::ofstream(bin / name) << "#!/bin/bash\n" << text;
+    fs::permissions(bin / name, fs::perms::owner_all);
+  };
+  script("sbatch", R"(script=${@: -2:1}
+tasks=${@: -1}
+(sleep 2; SLURM_ARRAY_JOB_ID=7 SLURM_ARRAY_TASK_ID=0 "$script" "$tasks") > /dev/null 2>&1 < /dev/null &
+echo 7
+)");
+  script("squeue", "exit 0\n");
+  script("sacct", "exit 1\n");
+  script("scontrol", "echo 'JobId=8 ArrayJobId=7 ArrayTaskId=0 JobState=COMPLETED Reason=None ExitCode=0:0 RunTime=00:00:03'\n");
+  const Result r = run("bench --backend slurm --worlds corridor --detectors ada --seeds 3 --duration 5 --no-plots "
+                       "--out " + d.string(), "PATH=" + bin.string() + ":/usr/bin:/bin");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("[1/1] corridor-ada-seed3 done"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("FAILED"), std::string::npos) << r.out;
+  EXPECT_TRUE(explore::runComplete((d / "runs/corridor-ada-seed3").string()));
+}
+
 }  // namespace

@@ -241,6 +241,7 @@ bool follow(const fs::path& bench, const Job& job, const SlurmOptions& o,
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = job.list.size();
   std::set<int> ended;
+  std::map<int, std::chrono::steady_clock::time_point> settling;  // ended well, run not seen yet
   std::string last_progress;
   int squeue_failures = 0, ok = 0, bad = 0;
   for (;;) {
@@ -262,22 +263,36 @@ bool follow(const fs::path& bench, const Job& job, const SlurmOptions& o,
       for (std::size_t i = 0; i < n; ++i) {
         const int idx = static_cast<int>(i);
         if (active->count(idx) || ended.count(idx)) continue;
-        ended.insert(idx);
         const Task& t = job.list[i];
+        const bool complete = runComplete(t.dir.string());
+        std::pair<std::string, std::string> end;
+        if (!complete) {
+          end = finalState(bench, job, idx);
+          // Slurm says it went well but the run's files are not here yet: on a
+          // shared filesystem another host's new files can take a while to show.
+          const bool said_ok = (end.first == "COMPLETED" && end.second == "0:0") ||
+                               (end.first == "ENDED" && end.second == "0");
+          const auto now = std::chrono::steady_clock::now();
+          if (said_ok && now - settling.try_emplace(idx, now).first->second < std::chrono::seconds(90)) {
+            ++running;
+            continue;
+          }
+        }
+        settling.erase(idx);
+        ended.insert(idx);
         std::cout << "bench: [" << ended.size() << "/" << n << "] " << t.name;
-        if (runComplete(t.dir.string())) {
+        if (complete) {
           ++ok;
           failed.erase(t.name);
           std::cout << " done\n";
         } else {
           ++bad;
           failed[t.name] = t.dir;
-          const auto [state, code] = finalState(bench, job, idx);
           const fs::path slurm_log = bench / "logs" / ("slurm-" + job.id + "_" + std::to_string(idx) + ".log");
           std::string why = fs::exists(t.log) ? lastLineOf(t.log) : "";
           if (why.empty()) why = lastLineOf(slurm_log);
           if (why.empty()) why = "no output (the task never started)";
-          std::cout << " FAILED (" << state << ", exit " << code << "): " << why << " (log "
+          std::cout << " FAILED (" << end.first << ", exit " << end.second << "): " << why << " (log "
                     << t.log.string() << "; Slurm's log " << slurm_log.string() << ")\n";
         }
       }
@@ -291,7 +306,7 @@ bool follow(const fs::path& bench, const Job& job, const SlurmOptions& o,
         std::cout << last_progress << "\n";
       }
       std::cout << std::flush;
-      if (active->empty()) break;
+      if (active->empty() && settling.empty()) break;
       if (o.no_wait) return true;  // a status, not a wait
     }
     // Poll gently: every second at first, then up to every 15 s for a long sweep.
