@@ -4,6 +4,7 @@
 #include "sim/paper_table.hpp"
 #include "sim/config.hpp"
 #include "sim/episode.hpp"
+#include "tools/cli/bench_slurm.hpp"
 #include "tools/cli/commands.hpp"
 
 #include <sys/wait.h>
@@ -38,6 +39,8 @@ struct BenchOptions {
   std::string config;
   std::vector<std::string> sets;
   bool no_plots = false;
+  std::string backend = "local";
+  SlurmOptions slurm;
 };
 
 struct Job {
@@ -119,12 +122,21 @@ int runBench(const BenchOptions& o) {
   if (o.out.empty()) throw std::runtime_error("bench: --out is required");
   if (o.seeds < 1) throw std::runtime_error("bench: --seeds must be >= 1");
   if (o.jobs < 1) throw std::runtime_error("bench: --jobs must be >= 1");
+  const bool slurm = o.backend == "slurm";
+  if (!slurm && o.backend != "local")
+    throw std::runtime_error("bench: unknown --backend '" + o.backend + "' (local or slurm)");
+  if (o.slurm.array_limit < 0) throw std::runtime_error("bench: --array-limit must be >= 0");
+  if (!slurm && (!o.slurm.partition.empty() || !o.slurm.time_limit.empty() || !o.slurm.args.empty() ||
+                 o.slurm.array_limit != 0 || o.slurm.no_wait))
+    throw std::runtime_error("bench: --partition, --time-limit, --slurm-arg, --array-limit and "
+                             "--no-wait need --backend slurm");
   const auto worlds = splitList(o.worlds, "worlds");
   const auto detectors = splitList(o.detectors, "detectors");
   for (const auto& d : detectors)
     if (std::find(detectorList().begin(), detectorList().end(), d) == detectorList().end())
       throw std::runtime_error("bench: unknown detector '" + d + "' (expected " + detectorNames() + ")");
-  const fs::path out(o.out);
+  // Slurm's tasks start elsewhere: they get absolute paths.
+  const fs::path out = slurm ? fs::absolute(o.out) : fs::path(o.out);
   fs::create_directories(out / "runs");
   fs::create_directories(out / "logs");
 
@@ -141,8 +153,12 @@ int runBench(const BenchOptions& o) {
   for (const auto& j : all)
     if (!runComplete(j.dir.string())) todo.push_back(j);
   std::cout << "bench: " << all.size() << " runs, " << all.size() - todo.size()
-            << " already complete, " << todo.size() << " to run, " << o.jobs << " at a time\n"
-            << std::flush;
+            << " already complete, " << todo.size() << " to run";
+  if (slurm)
+    std::cout << " on Slurm\n";
+  else
+    std::cout << ", " << o.jobs << " at a time\n";
+  std::cout << std::flush;
 
   const std::string exe = todo.empty() ? std::string() : selfExe();
   auto old_int = std::signal(SIGINT, onSignal);
@@ -150,6 +166,25 @@ int runBench(const BenchOptions& o) {
   std::map<pid_t, std::pair<Job, std::chrono::steady_clock::time_point>> running;
   std::size_t next = 0, done = 0;
   int failed = 0;
+  if (slurm) {
+    BenchOptions abs = o;
+    if (!abs.config.empty()) abs.config = fs::absolute(abs.config).string();
+    std::vector<SlurmRun> runs;
+    for (const auto& j : todo) {
+      auto argv = runArgs(exe, j, abs);
+      // A task may start after an earlier attempt left files (a requeue after a node failure).
+      if (argv.back() != "--force") argv.push_back("--force");
+      runs.push_back({j.name, j.dir, j.log, argv});
+    }
+    const SlurmResult r = runOnSlurm(out, runs, o.slurm, g_interrupted);
+    if (!r.collected) {  // submitted, or still running: the tables come with the collection
+      std::signal(SIGINT, old_int);
+      std::signal(SIGTERM, old_term);
+      return r.interrupted ? 130 : 0;
+    }
+    failed = r.failed;
+    next = todo.size();  // nothing for the local loop
+  }
   while ((next < todo.size() && !g_interrupted) || !running.empty()) {
     while (!g_interrupted && next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
       const Job& j = todo[next++];
@@ -182,14 +217,23 @@ int runBench(const BenchOptions& o) {
 
   std::vector<RunSummary> summaries;
   std::vector<std::string> complete_dirs;
+  // The world name the summaries use, per world tag: a world file's own name may
+  // differ from its stem. The runs asked for are counted under it.
+  std::map<std::string, std::string> world_name;
   for (const auto& j : all)
     if (runComplete(j.dir.string())) {
       summaries.push_back(readSummaryJson((j.dir / "summary.json").string()));
       complete_dirs.push_back(j.dir.string());
+      world_name[worldTag(j.world)] = summaries.back().str("world");
     }
   std::vector<std::string> order;
   for (const auto& w : worlds) order.push_back(worldTag(w));
-  const BenchTable table = makeBenchTable(summaries, order);
+  PlannedRuns planned;
+  for (const auto& j : all) {
+    const auto wn = world_name.find(worldTag(j.world));
+    ++planned[{wn == world_name.end() ? worldTag(j.world) : wn->second, j.detector}];
+  }
+  const BenchTable table = makeBenchTable(summaries, order, planned);
   std::ostringstream md;
   md << "# explore bench\n\nworlds " << o.worlds << "; detectors " << o.detectors << "; seeds "
      << o.first_seed << ".." << o.first_seed + o.seeds - 1;
@@ -235,11 +279,21 @@ void addBench(CLI::App& app, int& rc) {
   cmd->add_option("--seeds", opt->seeds, "number of seeds per world x detector")->capture_default_str();
   cmd->add_option("--first-seed", opt->first_seed, "first seed")->capture_default_str();
   cmd->add_option("--duration", opt->duration, "sim seconds per run (default: the run's own)");
-  cmd->add_option("--jobs,-j", opt->jobs, "runs at a time")->capture_default_str();
+  cmd->add_option("--jobs,-j", opt->jobs, "runs at a time (local backend)")->capture_default_str();
   cmd->add_option("--out", opt->out, "bench directory (runs/, logs/, table.md, table.csv, plots/)")->required();
   cmd->add_option("--config", opt->config, "config file passed to every run");
   cmd->add_option("--set", opt->sets, "key=value passed to every run (repeatable)");
   cmd->add_flag("--no-plots", opt->no_plots, "do not call tools/plot");
+  cmd->add_option("--backend", opt->backend,
+                  "local: processes on this machine; slurm: one Slurm job array (the bench "
+                  "directory must be on a filesystem the nodes share)")
+      ->capture_default_str();
+  cmd->add_option("--partition", opt->slurm.partition, "slurm: partition to submit to");
+  cmd->add_option("--time-limit", opt->slurm.time_limit, "slurm: time limit per run (sbatch --time)");
+  cmd->add_option("--slurm-arg", opt->slurm.args,
+                  "slurm: extra sbatch argument, e.g. --slurm-arg=--account=X (repeatable)");
+  cmd->add_option("--array-limit", opt->slurm.array_limit, "slurm: runs at a time (0: no limit)");
+  cmd->add_flag("--no-wait", opt->slurm.no_wait, "slurm: submit and return; rerun to collect");
   cmd->callback([opt, &rc] {
     try {
       rc = runBench(*opt);
