@@ -14,7 +14,8 @@
 
 namespace explore {
 
-// Shared RRT parameters. Defaults: DSVP indoor (reference-setup.md); per-world in config/worlds.
+// Shared RRT parameters. Defaults: DSVP indoor (HongbiaoZ/dsv_planner
+// dsvp_launch/config/exploration_indoor.yaml, drrt/tree/*); per-world in config/worlds.
 struct RrtParams {
   double steer_max = 0.8;        // m; DSVP indoor 0.8, forest 1.3, garage 1.5
   double steer_min = 0.6;        // m; DSVP indoor 0.6, forest 1.3, garage 1.2

@@ -29,7 +29,7 @@
 
 namespace explore {
 
-// Defaults: DSVP (reference-setup.md).
+// Defaults: DSVP (HongbiaoZ/dsv_planner dsvp_launch/config/exploration_*.yaml, drrt/gain/*).
 struct GainParams {
   double radius = 5.0;            // m; unknown voxels within 5 m of the node
   double z_band = 0.4;            // m; and within +-0.4 m of the node's height

@@ -12,7 +12,8 @@ class OcTree;
 
 namespace explore {
 
-// Defaults: DSVP / CMU environment (see ../shared/design/reference-setup.md).
+// Defaults: DSVP / CMU environment (HongbiaoZ/dsv_planner dsvp_launch/config/octomap_*.yaml;
+// HongbiaoZ/autonomous_exploration_development_environment).
 struct MapParams {
   double resolution = 0.3;      // m; DSVP indoor 0.30, forest/garage 0.35 (config/worlds)
   double prob_hit = 0.65;       // DSVP octomap config

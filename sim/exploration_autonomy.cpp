@@ -50,7 +50,15 @@ class ExplorationAutonomy : public Autonomy {
     // layer checks every command against it.
     view_.build(in.map, area, in.robot.position.z(), Eigen::Vector2d(in.robot.position.head<2>()));
     rec.view_ms = msSince(t0);
-    if (!windowDue(in.time_s)) return std::nullopt;
+    if (!windowDue(in.time_s)) {
+      // Between windows the graph planner keeps driving to its goal on the roadmap as
+      // the view changes (DSVP's graph planner replans its path continuously): the same
+      // update with no new tree, so blocked edges are found and the path is replanned.
+      t0 = Clock::now();
+      planner_.update(WindowResult{}, view_, in.robot, in.time_s);
+      command_s_ += msSince(t0) / 1000.0;
+      return std::nullopt;
+    }
 
     t0 = Clock::now();
     window_ = detector_->detect(DetectorInput{in.map, view_, in.scan, in.robot, explore_direction_});
