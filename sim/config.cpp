@@ -16,6 +16,9 @@
 namespace explore {
 namespace {
 
+// A config file is a page of settings; anything far larger is not one.
+constexpr long kMaxConfigBytes = 1 << 20;
+
 bool fileExists(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
@@ -31,11 +34,12 @@ struct Reader {
   }
   template <class T>
   T scalar(const YAML::Node& n, const char* type) const {
-    if (!n.IsScalar()) fail(std::string("expected a ") + type);
+    const std::string a = std::string(std::string("aeiou").find(type[0]) != std::string::npos ? "an " : "a ") + type;
+    if (!n.IsScalar()) fail("expected " + a);
     try {
       return n.as<T>();
     } catch (const YAML::Exception&) {
-      fail(std::string("expected a ") + type + ", got '" + n.Scalar() + "'");
+      fail("expected " + a + ", got '" + n.Scalar() + "'");
     }
   }
   void read(const YAML::Node& n, double& out) const {
@@ -48,6 +52,9 @@ struct Reader {
   }
   void read(const YAML::Node& n, long& out) const {
     out = scalar<long>(n, "integer");
+  }
+  void read(const YAML::Node& n, long long& out) const {
+    out = scalar<long long>(n, "integer");
   }
   void read(const YAML::Node& n, bool& out) const {
     out = scalar<bool>(n, "boolean (true/false)");
@@ -66,6 +73,23 @@ struct Reader {
     out = v;
   }
 };
+
+// The keys of a mapping as strings: a key that is a list or a mapping, or one given
+// twice, is an error naming `where` (yaml-cpp itself keeps the first of duplicates).
+std::vector<std::string> mappingKeys(const YAML::Node& map, const std::string& origin, const std::string& where) {
+  std::vector<std::string> keys;
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(origin + ": " + (where.empty() ? std::string("top level") : "key '" + where + "'") +
+                        ": a key must be a plain name, not a list or mapping");
+    const std::string k = kv.first.Scalar();
+    if (!seen.insert(k).second)
+      throw ConfigError(origin + ": duplicate key '" + (where.empty() ? k : where + "." + k) + "'");
+    keys.push_back(k);
+  }
+  return keys;
+}
 
 // Applies a YAML mapping {section: {key: value}} to a Config; rejects unknown keys.
 struct Applier {
@@ -95,10 +119,10 @@ struct Applier {
     if (!n) return;
     if (n.IsNull()) return;
     if (!n.IsMap()) throw ConfigError(origin + ": key '" + name + "': expected a mapping of keys");
+    const std::vector<std::string> keys = mappingKeys(n, origin, name);
     Fields f{n, origin, name, {}};
     params.visit(f);
-    for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+    for (const std::string& k : keys) {
       if (!f.known.count(k))
         throw ConfigError(origin + ": unknown key '" + std::string(name) + "." + k + "'");
     }
@@ -108,12 +132,16 @@ struct Applier {
 void applyNode(Config& config, const YAML::Node& root, const std::string& origin) {
   if (!root || root.IsNull()) return;
   if (!root.IsMap()) throw ConfigError(origin + ": expected a mapping of sections at the top level");
+  const std::vector<std::string> keys = mappingKeys(root, origin, "");
   Applier a{root, origin, {}};
-  config.visit(a);
-  for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
-    if (!a.known_sections.count(k)) throw ConfigError(origin + ": unknown section '" + k + "'");
+  try {
+    config.visit(a);
+  } catch (const YAML::Exception& e) {
+    // Whatever yaml-cpp still refuses (it should not get here): one line naming the file.
+    throw ConfigError(origin + ": malformed YAML: " + e.msg);
   }
+  for (const std::string& k : keys)
+    if (!a.known_sections.count(k)) throw ConfigError(origin + ": unknown section '" + k + "'");
 }
 
 // Writes a Config back as YAML.
@@ -129,6 +157,7 @@ struct Emitter {
     void emit(double v) { out << v; }
     void emit(int v) { out << v; }
     void emit(long v) { out << v; }
+    void emit(long long v) { out << v; }
     void emit(bool v) { out << (v ? "true" : "false"); }
     void emit(const std::string& v) { out << v; }
     void emit(const std::vector<double>& v) {
@@ -150,13 +179,24 @@ struct Emitter {
 
 void applyConfigFile(Config& config, const std::string& path) {
   if (!fileExists(path)) throw ConfigError(path + ": config file not found or not readable");
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && st.st_size > kMaxConfigBytes)
+    throw ConfigError(path + ": config file larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path + ": cannot read the config file");
+  applyConfigText(config, text.str(), path);
+}
+
+void applyConfigText(Config& config, const std::string& text, const std::string& origin) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": malformed YAML: " + e.what());
+    throw ConfigError(origin + ": malformed YAML: " + e.what());
   }
-  applyNode(config, root, path);
+  applyNode(config, root, origin);
 }
 
 void applyConfigSet(Config& config, const std::string& assignment) {
@@ -285,6 +325,85 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("episode.snapshot_every_s", c.episode.snapshot_every_s);
   positive("render.width", c.render.width);
   positive("render.height", c.render.height);
+
+  // Sizes, against the limits (before anything is allocated for them).
+  const Limits& L = c.limits;
+  positive("limits.max_world_extent_m", L.max_world_extent_m);
+  positive("limits.max_abs_coordinate_m", L.max_abs_coordinate_m);
+  positive("limits.max_item_triangles", double(L.max_item_triangles));
+  positive("limits.max_total_triangles", double(L.max_total_triangles));
+  positive("limits.max_mesh_file_bytes", double(L.max_mesh_file_bytes));
+  positive("limits.max_index_cells", double(L.max_index_cells));
+  positive("limits.max_ground_truth_cells", double(L.max_ground_truth_cells));
+  positive("limits.max_explored_cells", double(L.max_explored_cells));
+  positive("limits.max_rays_per_scan", double(L.max_rays_per_scan));
+  positive("limits.max_ray_cells_per_scan", double(L.max_ray_cells_per_scan));
+  positive("limits.max_render_px", L.max_render_px);
+  positive("limits.max_duration_s", L.max_duration_s);
+  auto atMost = [&](const char* key, double v, const char* limit_key, double limit, const char* what = "") {
+    if (!(v <= limit)) {
+      std::ostringstream s;
+      s << origin << ": key '" << key << "': " << v << what << " exceeds the limit " << limit << " ('"
+        << limit_key << "')";
+      throw ConfigError(s.str());
+    }
+  };
+  auto angle = [&](const char* key, double v) {
+    if (!(v >= -90 && v <= 90)) {
+      std::ostringstream s;
+      s << origin << ": key '" << key << "': must be within [-90, 90] degrees, got " << v;
+      throw ConfigError(s.str());
+    }
+  };
+  angle("lidar.vertical_min_deg", c.lidar.vertical_min_deg);
+  angle("lidar.vertical_max_deg", c.lidar.vertical_max_deg);
+  for (double a : c.lidar.vertical_angles_deg) angle("lidar.vertical_angles_deg", a);
+  const double channels =
+      c.lidar.vertical_angles_deg.empty() ? double(c.lidar.channels) : double(c.lidar.vertical_angles_deg.size());
+  const double rays = channels * double(c.lidar.azimuth_samples);  // in double: no int overflow
+  atMost(c.lidar.vertical_angles_deg.empty() ? "lidar.channels" : "lidar.vertical_angles_deg", rays,
+         "limits.max_rays_per_scan", double(L.max_rays_per_scan), " rays per scan (channels x azimuth_samples)");
+  const double ray_cells = rays * std::min(c.lidar.max_range, c.map.max_range) / c.map.resolution;
+  atMost("map.resolution", ray_cells, "limits.max_ray_cells_per_scan", double(L.max_ray_cells_per_scan),
+         " map cells traversed per scan (rays x min(lidar, map max_range) / resolution)");
+  auto pixels = [&](const char* key, int v) {
+    if (v < 16 || v > L.max_render_px) {
+      std::ostringstream s;
+      s << origin << ": key '" << key << "': must be within 16.." << L.max_render_px
+        << " px ('limits.max_render_px'), got " << v;
+      throw ConfigError(s.str());
+    }
+  };
+  pixels("render.width", c.render.width);
+  pixels("render.height", c.render.height);
+  atMost("episode.duration_s", c.episode.duration_s, "limits.max_duration_s", L.max_duration_s, " s");
+  atMost("episode.snapshot_every_s", c.episode.snapshot_every_s, "limits.max_duration_s", L.max_duration_s, " s");
+  atMost("episode.planning_period_s", c.episode.planning_period_s, "limits.max_duration_s", L.max_duration_s,
+         " s");
+  // Ticks are counted in a long: keep them far inside its range (1e12 steps would be
+  // months of wall time anyway).
+  if (!(c.episode.duration_s * c.vehicle.physics_hz <= 1e12)) {
+    std::ostringstream s;
+    s << origin << ": key 'vehicle.physics_hz': " << c.vehicle.physics_hz << " Hz over episode.duration_s "
+      << c.episode.duration_s << " s is more than 1e12 physics steps";
+    throw ConfigError(s.str());
+  }
+}
+
+void validateConfigForWorld(const Config& c, const World& world, const std::string& origin) {
+  // Every coordinate the run may map: the mesh plus the 2 m the vehicle may leave it
+  // by, and the bounds. OctoMap's keys reach kOctomapHalfCells cells from the origin.
+  Eigen::AlignedBox3d box = world.mesh.bounds();
+  box.extend(world.bounds);
+  const double reach = std::max(box.min().cwiseAbs().maxCoeff(), box.max().cwiseAbs().maxCoeff()) + 2.0;
+  const double cells = reach / c.map.resolution;
+  if (!(cells < kOctomapHalfCells)) {
+    std::ostringstream s;
+    s << origin << ": key 'map.resolution': " << c.map.resolution << " m gives " << cells
+      << " map cells from the origin to the farthest point of world '" << world.name << "' (" << reach
+      << " m); OctoMap's limit is " << kOctomapHalfCells;
+    throw ConfigError(s.str());
+  }
 }
 
 std::string sourceRoot() {

@@ -10,7 +10,9 @@
 #include "planner/planner.hpp"
 #include "planner/safety_filter.hpp"
 #include "sim/lidar.hpp"
+#include "sim/limits.hpp"
 #include "sim/vehicle.hpp"
+#include "sim/world.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -72,6 +74,7 @@ struct Config {
   ObstacleGridParams obstacle_grid;
   EpisodeParams episode;
   RenderParams render;
+  Limits limits;
 
   template <class V>
   void visit(V& v) {
@@ -89,6 +92,7 @@ struct Config {
     v.section("obstacle_grid", obstacle_grid);
     v.section("episode", episode);
     v.section("render", render);
+    v.section("limits", limits);
   }
 };
 
@@ -101,10 +105,15 @@ class ConfigError : public std::runtime_error {
 // Apply one YAML file on top of `config`. Unknown sections/keys, wrong types,
 // NaN/inf and out-of-range values are errors naming the file and key.
 void applyConfigFile(Config& config, const std::string& path);
+// The same for YAML text; `origin` names it in errors (the fuzz targets' entry).
+void applyConfigText(Config& config, const std::string& text, const std::string& origin);
 // Apply "section.key=value" (value parsed as YAML).
 void applyConfigSet(Config& config, const std::string& assignment);
 // Range checks (positive resolution, min <= max, ...); `origin` names where values came from.
 void validateConfig(const Config& config, const std::string& origin);
+// The checks that need the world too (map cells across its extent), before a run
+// allocates anything for it.
+void validateConfigForWorld(const Config& config, const World& world, const std::string& origin);
 
 // The layered config of a run: config/base.yaml, config/worlds/<world>.yaml,
 // config/detectors/<detector>.yaml (each if present), then user files, then --set.

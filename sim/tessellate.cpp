@@ -14,6 +14,7 @@ namespace explore::tess {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kMaxPiecesPerEdge = 100000;  // 1000 km at 10 m: far beyond any world limit
 
 int addVertex(TriangleMesh& m, double x, double y, double z) {
   m.vertices.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
@@ -48,8 +49,14 @@ struct SplitMix {
 };
 
 // Break values lo..hi, evenly spaced, no gap longer than max_edge (0: no split).
+// Sizes are limited by the loader (limits.max_world_extent_m); this refuses the rest
+// before the count is converted to an int.
 std::vector<double> breaks(double lo, double hi, double max_edge) {
-  const int n = max_edge > 0 ? std::max(1, static_cast<int>(std::ceil((hi - lo) / max_edge - 1e-9))) : 1;
+  const double pieces = max_edge > 0 ? std::ceil((hi - lo) / max_edge - 1e-9) : 1.0;
+  if (!(pieces <= kMaxPiecesPerEdge))
+    throw std::length_error("tessellation: an edge of " + std::to_string(hi - lo) + " m would be more than " +
+                            std::to_string(int(kMaxPiecesPerEdge)) + " pieces");
+  const int n = std::max(1, static_cast<int>(pieces));
   std::vector<double> out;
   for (int k = 0; k < n; ++k) out.push_back(lo + (hi - lo) * k / n);
   out.push_back(hi);

@@ -56,6 +56,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <unordered_set>
 
 namespace explore {
@@ -130,7 +131,8 @@ class Reader {
     if (!map.IsMap()) fail(where, "expected a mapping, got " + describe(map));
     std::set<std::string> seen;
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(where, "a key must be a plain name, got " + describe(kv.first));
+      const std::string k = kv.first.Scalar();
       if (!seen.insert(k).second) fail(join(where, k), "duplicate key");
       if (!allowed.count(k)) {
         std::string list;
@@ -234,20 +236,44 @@ int cellCount(const Reader& r, double length, double cell, const std::string& ke
   return static_cast<int>(rounded);
 }
 
+// A length of an item, at most the world's extent limit: checked before tessellating,
+// so the number of 10 m pieces (and triangles) of any primitive is bounded.
+double checkLength(const Reader& r, const Limits& L, double v, const std::string& key, const char* what = "") {
+  if (!(v <= L.max_world_extent_m)) {
+    std::ostringstream s;
+    s << what << v << " m exceeds the limit " << L.max_world_extent_m << " m ('limits.max_world_extent_m')";
+    r.fail(key, s.str());
+  }
+  return v;
+}
+
+void checkTriangles(const Reader& r, const Limits& L, double count, const std::string& key) {
+  if (!(count <= double(L.max_item_triangles))) {
+    std::ostringstream s;
+    s << "the item would have " << count << " triangles, above the limit " << L.max_item_triangles
+      << " ('limits.max_item_triangles')";
+    r.fail(key, s.str());
+  }
+}
+
 // Tessellates one item in its local frame.
-TriangleMesh tessellateItem(const Reader& r, const YAML::Node& it, const std::string& type, const std::string& dir,
-                            Eigen::Vector3d& scale) {
+TriangleMesh tessellateItem(const Reader& r, const Limits& L, const YAML::Node& it, const std::string& type,
+                            const std::string& dir, Eigen::Vector3d& scale) {
   scale = Eigen::Vector3d::Ones();
-  if (type == "box") return tess::box(r.vector(r.require(it, "size", ""), "size", 3, true));
+  if (type == "box") {
+    const Eigen::Vector3d size = r.vector(r.require(it, "size", ""), "size", 3, true);
+    for (int a = 0; a < 3; ++a) checkLength(r, L, size[a], "size");
+    return tess::box(size);
+  }
   if (type == "cylinder") {
-    const double radius = r.positive(r.require(it, "radius", ""), "radius");
-    const double height = r.positive(r.require(it, "height", ""), "height");
+    const double radius = checkLength(r, L, r.positive(r.require(it, "radius", ""), "radius"), "radius");
+    const double height = checkLength(r, L, r.positive(r.require(it, "height", ""), "height"), "height");
     const int segments = it["segments"] ? r.integer(it["segments"], "segments", 3, 256) : kDefaultCylinderSegments;
     return tess::cylinder(radius, height, segments);
   }
   if (type == "ramp") {
-    const double length = r.positive(r.require(it, "length", ""), "length");
-    const double width = r.positive(r.require(it, "width", ""), "width");
+    const double length = checkLength(r, L, r.positive(r.require(it, "length", ""), "length"), "length");
+    const double width = checkLength(r, L, r.positive(r.require(it, "width", ""), "width"), "width");
     if (it["rise"] && it["angle_deg"]) r.fail("angle_deg", "give either rise or angle_deg, not both");
     double rise = 0;
     if (it["rise"]) {
@@ -255,15 +281,17 @@ TriangleMesh tessellateItem(const Reader& r, const YAML::Node& it, const std::st
     } else if (it["angle_deg"]) {
       const double a = r.positive(it["angle_deg"], "angle_deg");
       if (a >= 90) r.fail("angle_deg", "must be below 90, got " + it["angle_deg"].Scalar());
-      rise = length * std::tan(a * kDeg);
+      rise = checkLength(r, L, length * std::tan(a * kDeg), "angle_deg", "the rise it gives, ");  // the rise it gives
     } else {
       r.fail("rise", "missing required key (or give angle_deg)");
     }
+    checkLength(r, L, rise, "rise");
     return tess::ramp(length, width, rise);
   }
   if (type == "slab") {
     const Eigen::Vector2d size = r.vector(r.require(it, "size", ""), "size", 2, true);
-    const double thickness = r.positive(r.require(it, "thickness", ""), "thickness");
+    for (int a = 0; a < 2; ++a) checkLength(r, L, size[a], "size");
+    const double thickness = checkLength(r, L, r.positive(r.require(it, "thickness", ""), "thickness"), "thickness");
     std::vector<tess::Hole> holes;
     if (const YAML::Node hs = it["holes"]) {
       if (!hs.IsSequence()) r.fail("holes", "expected a list, got " + describe(hs));
@@ -277,6 +305,11 @@ TriangleMesh tessellateItem(const Reader& r, const YAML::Node& it, const std::st
         holes.push_back(h);
       }
     }
+    // The slab's lattice has at most the pieces of its size plus two breaks per hole on
+    // each axis; each lattice cell is up to 8 triangles (top, bottom, 4 sides).
+    const double hx = std::ceil(size.x() / tess::kMaxEdge) + 2.0 * double(holes.size()) + 1;
+    const double hy = std::ceil(size.y() / tess::kMaxEdge) + 2.0 * double(holes.size()) + 1;
+    checkTriangles(r, L, 8 * hx * hy, "holes");
     TriangleMesh m = tess::slab(size, thickness, holes);
     if (m.triangles.empty()) r.fail("holes", "the holes remove the whole slab");
     return m;
@@ -284,7 +317,9 @@ TriangleMesh tessellateItem(const Reader& r, const YAML::Node& it, const std::st
   if (type == "heightfield") {
     const Eigen::Vector2d size = r.vector(r.require(it, "size", ""), "size", 2, true);
     const double cell = r.positive(r.require(it, "cell", ""), "cell");
+    for (int a = 0; a < 2; ++a) checkLength(r, L, size[a], "size");
     const int nx = cellCount(r, size.x(), cell, "size"), ny = cellCount(r, size.y(), cell, "size");
+    checkTriangles(r, L, 2.0 * nx * ny, "size");
     if (it["heights"] && it["procedural"]) r.fail("procedural", "give either heights or procedural, not both");
     std::vector<double> h;
     if (const YAML::Node hs = it["heights"]) {
@@ -317,16 +352,25 @@ TriangleMesh tessellateItem(const Reader& r, const YAML::Node& it, const std::st
   // mesh
   const std::string file = r.string(r.require(it, "file", ""), "file");
   const std::string path = !file.empty() && file[0] == '/' ? file : dir + "/" + file;
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) r.fail("file", "cannot open mesh file '" + path + "'");
+  if (!S_ISREG(st.st_mode)) r.fail("file", "mesh file '" + path + "' is not a regular file");
   if (!std::ifstream(path).good()) r.fail("file", "cannot open mesh file '" + path + "'");
+  if (st.st_size > L.max_mesh_file_bytes)
+    r.fail("file", "mesh file '" + path + "' has " + std::to_string(st.st_size) + " bytes, above the limit " +
+                       std::to_string(L.max_mesh_file_bytes) + " ('limits.max_mesh_file_bytes')");
   if (const YAML::Node s = it["scale"]) {
     scale = s.IsSequence() ? Eigen::Vector3d(r.vector(s, "scale", 3, true))
                            : Eigen::Vector3d::Constant(r.positive(s, "scale"));
   }
+  TriangleMesh m;
   try {
-    return tess::loadMeshFile(path);
+    m = tess::loadMeshFile(path);
   } catch (const std::runtime_error& e) {
     r.fail("file", std::string(e.what()) + " ('" + path + "')");
   }
+  checkTriangles(r, L, double(m.triangles.size()), "file");
+  return m;
 }
 
 // Lifts a start position onto the ground and checks that the vehicle fits there.
@@ -388,13 +432,94 @@ std::string resolveWorldPath(const std::string& name_or_path) {
   return is_name ? sourceRoot() + "/worlds/" + name_or_path + ".yaml" : name_or_path;
 }
 
-World loadWorld(const std::string& name_or_path) {
+namespace {
+
+// The limit checks on placed geometry: coordinates and extent (before the grids over them).
+void checkPlacement(const Reader& r, const Limits& L, const Eigen::AlignedBox3d& box, const std::string& key,
+                    const std::string& what) {
+  const double reach = std::max(box.min().cwiseAbs().maxCoeff(), box.max().cwiseAbs().maxCoeff());
+  if (!(reach <= L.max_abs_coordinate_m)) {
+    std::ostringstream s;
+    s << what << " reaches " << reach << " m from the origin, above the limit " << L.max_abs_coordinate_m
+      << " m ('limits.max_abs_coordinate_m')";
+    r.fail(key, s.str());
+  }
+  const double extent = box.sizes().maxCoeff();
+  if (!(extent <= L.max_world_extent_m)) {
+    std::ostringstream s;
+    s << what << " spans " << extent << " m, above the limit " << L.max_world_extent_m
+      << " m ('limits.max_world_extent_m')";
+    r.fail(key, s.str());
+  }
+}
+
+// The grids a run builds over the whole world, sized before they are allocated.
+void checkDerivedGrids(const Reader& r, const Limits& L, const World& w) {
+  const Eigen::AlignedBox3d box = w.mesh.bounds();
+  auto over = [&](double n, long limit, const char* limit_key, const char* what) {
+    if (!(n <= double(limit))) {
+      std::ostringstream s;
+      s << what << " would have " << n << " cells, above the limit " << limit << " ('" << limit_key << "')";
+      r.fail("", s.str());
+    }
+  };
+  // geom::VerticalIndex: 2 m x-y bins over the mesh.
+  over((std::ceil(box.sizes().x() / 2.0) + 1) * (std::ceil(box.sizes().y() / 2.0) + 1), L.max_index_cells,
+       "limits.max_index_cells", "the vertical index (2 m bins over the mesh)");
+  // ExploredVolume's dense bitsets: 0.5 m voxels over the mesh's box.
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) cells *= std::floor(box.max()[a] / 0.5) - std::floor(box.min()[a] / 0.5) + 1;
+  over(cells, L.max_explored_cells, "limits.max_explored_cells", "the explored-volume grid (0.5 m voxels)");
+  // groundTruthSurfaceVolume: one overlap test per voxel of each triangle's box.
+  double tests = 0;
+  for (const auto& t : w.mesh.triangles) {
+    Eigen::AlignedBox3d tb;
+    for (int k = 0; k < 3; ++k) tb.extend(w.mesh.vertices[static_cast<std::size_t>(t[k])].cast<double>());
+    tb = tb.intersection(w.bounds);
+    if (tb.isEmpty()) continue;
+    double n = 1;
+    for (int a = 0; a < 3; ++a) n *= std::floor(tb.max()[a] / 0.5) - std::floor(tb.min()[a] / 0.5) + 1;
+    tests += n;
+  }
+  over(tests, L.max_ground_truth_cells, "limits.max_ground_truth_cells",
+       "the ground-truth volume (0.5 m voxel tests per triangle)");
+}
+
+World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L);
+
+}  // namespace
+
+World loadWorld(const std::string& name_or_path, const Limits& limits) {
   const std::string path = resolveWorldPath(name_or_path);
   Reader r(path);
-  if (!std::ifstream(path).good()) r.fail("", "cannot open world file");
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) r.fail("", "cannot open world file");
+  if (!S_ISREG(st.st_mode)) r.fail("", "not a regular file (a world is a YAML file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) r.fail("", "cannot open world file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) r.fail("", "cannot read world file");
+  return parseWorld(text.str(), path, limits);
+}
+
+World parseWorld(const std::string& text, const std::string& path, const Limits& L) {
+  Reader r(path);
+  try {
+    return parseWorldNodes(r, text, path, L);
+  } catch (const YAML::Exception& e) {
+    // A conversion the checks above did not foresee: still one line naming the file.
+    r.leaveItem();
+    r.fail("", "malformed YAML: " + e.msg);
+  }
+}
+
+namespace {
+
+World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     r.fail("", "malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
                    std::to_string(e.mark.column + 1) + ": " + e.msg);
@@ -414,6 +539,7 @@ World loadWorld(const std::string& name_or_path) {
   const Eigen::Vector3d bmax = r.vector(r.require(b, "max", "bounds"), "bounds.max", 3, false);
   if (!(bmin.array() < bmax.array()).all()) r.fail("bounds", "min must be below max on every axis");
   w.bounds = Eigen::AlignedBox3d(bmin, bmax);
+  checkPlacement(r, L, w.bounds, "bounds", "the bounds box");
 
   const YAML::Node s = r.require(root, "start", "");
   r.checkKeys(s, {"x", "y", "z", "yaw_deg"}, "start");
@@ -455,7 +581,19 @@ World loadWorld(const std::string& name_or_path) {
     const bool relative = it["ground_relative"] && r.boolean(it["ground_relative"], "ground_relative");
 
     Eigen::Vector3d scale;
-    TriangleMesh m = tessellateItem(r, it, type, dir, scale);
+    TriangleMesh m = tessellateItem(r, L, it, type, dir, scale);
+    {
+      // Where the item can reach once placed, in double (the float vertices must not overflow).
+      const Eigen::AlignedBox3d local = m.bounds();
+      const double radius = std::max(local.min().cwiseAbs().maxCoeff(), local.max().cwiseAbs().maxCoeff()) *
+                            scale.cwiseAbs().maxCoeff() * std::sqrt(3.0);
+      if (!(position.cwiseAbs().maxCoeff() + radius <= L.max_abs_coordinate_m)) {
+        std::ostringstream msg;
+        msg << "the item would reach " << position.cwiseAbs().maxCoeff() + radius
+            << " m from the origin, above the limit " << L.max_abs_coordinate_m << " m ('limits.max_abs_coordinate_m')";
+        r.fail(it["scale"] && radius > L.max_abs_coordinate_m ? "scale" : "position", msg.str());
+      }
+    }
     if (relative) {
       if (!base_index || base_indexed != base.triangles.size()) {
         base_index = std::make_unique<geom::VerticalIndex>(base, 2.0);
@@ -477,6 +615,14 @@ World loadWorld(const std::string& name_or_path) {
     }
     for (const auto& v : m.vertices)
       if (!v.allFinite()) r.fail(type == "mesh" ? "file" : "position", "geometry has non-finite vertices");
+    if (double(w.mesh.triangles.size()) + double(m.triangles.size()) > double(L.max_total_triangles))
+      r.fail("", "the world would have more than " + std::to_string(L.max_total_triangles) +
+                     " triangles ('limits.max_total_triangles')");
+    {
+      Eigen::AlignedBox3d all = w.mesh.bounds();
+      all.extend(m.bounds());
+      checkPlacement(r, L, all, "position", "the world's geometry with this item");
+    }
     info.first_triangle = w.mesh.triangles.size();
     info.triangle_count = m.triangles.size();
     info.bounds = m.bounds();
@@ -486,10 +632,13 @@ World loadWorld(const std::string& name_or_path) {
   }
   r.leaveItem();
 
+  checkDerivedGrids(r, L, w);
   const geom::VerticalIndex index(w.mesh, 2.0);
   w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz);
   return w;
 }
+
+}  // namespace
 
 double groundTruthSurfaceVolume(const World& world, double voxel) {
   // Voxel k covers [k v, (k+1) v) on each axis, like floor(p / v) in the metric: the box
@@ -503,12 +652,19 @@ double groundTruthSurfaceVolume(const World& world, double voxel) {
     return (u(x) << 42) | (u(y) << 21) | u(z);
   };
   // Voxels whose centres lie inside the bounds.
+  // Only voxels the mesh can touch matter, so the bounds are first clipped to the
+  // mesh's box (in double: bounds may be huge, and a long cannot hold every double).
+  const auto& mesh = world.mesh;
+  if (mesh.triangles.empty()) return 0;
+  const Eigen::AlignedBox3d mesh_box = mesh.bounds();
   Eigen::Matrix<long, 3, 1> kmin, kmax;
   for (int a = 0; a < 3; ++a) {
-    kmin[a] = static_cast<long>(std::ceil(bmin[a] / voxel - 0.5));
-    kmax[a] = static_cast<long>(std::floor(bmax[a] / voxel - 0.5));
+    const double lo = std::max(std::ceil(bmin[a] / voxel - 0.5), std::floor(mesh_box.min()[a] / voxel) - 1);
+    const double hi = std::min(std::floor(bmax[a] / voxel - 0.5), std::floor(mesh_box.max()[a] / voxel) + 1);
+    if (!(lo <= hi) || !(std::abs(lo) < 1e15) || !(std::abs(hi) < 1e15)) return 0;
+    kmin[a] = static_cast<long>(lo);
+    kmax[a] = static_cast<long>(hi);
   }
-  const auto& mesh = world.mesh;
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3d a = mesh.vertices[static_cast<std::size_t>(t[0])].cast<double>();
     const Eigen::Vector3d b = mesh.vertices[static_cast<std::size_t>(t[1])].cast<double>();

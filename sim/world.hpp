@@ -2,6 +2,7 @@
 // A world: YAML file of primitives and meshes, tessellated into one triangle
 // set that feeds both Embree (the LiDAR) and Bullet (the vehicle).
 #include "detector/types.hpp"
+#include "sim/limits.hpp"
 
 #include <cstddef>
 #include <stdexcept>
@@ -60,7 +61,11 @@ class WorldError : public std::runtime_error {
 
 // Loads a world file. `name_or_path` is a path to a YAML file, or a name looked
 // up as worlds/<name>.yaml under the source tree.
-World loadWorld(const std::string& name_or_path);
+// Sizes are checked against `limits` before the geometry is built (WorldError
+// naming the item, the key and the limit).
+World loadWorld(const std::string& name_or_path, const Limits& limits = Limits());
+// The same from the file's text; `path` names it in errors and anchors relative mesh files.
+World parseWorld(const std::string& text, const std::string& path, const Limits& limits = Limits());
 std::string resolveWorldPath(const std::string& name_or_path);
 
 // Ground-truth surface volume: 0.125 m^3 x number of 0.5 m voxels (inside bounds)

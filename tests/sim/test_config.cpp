@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace explore {
 namespace {
@@ -92,6 +93,94 @@ TEST(Config, RunConfigLayersWorldFile) {
   EXPECT_DOUBLE_EQ(c.map.resolution, 0.35);
   EXPECT_DOUBLE_EQ(c.gain.min_effective_gain, 5);
   EXPECT_DOUBLE_EQ(c.rrt.steer_max, 1.4);
+}
+
+
+// Issue 17: inputs that escaped the loader or passed when they should not.
+std::string setError(const std::vector<std::string>& sets) {
+  Config c;
+  try {
+    for (const auto& s : sets) applyConfigSet(c, s);
+    validateConfig(c, "config");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigHardening, NonScalarKeyNamesTheFile) {
+  const std::string e = errorOf("? [a]\n: 1\n");
+  EXPECT_NE(e.find("cfg_err.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("plain name"), std::string::npos) << e;
+  const std::string e2 = errorOf("map:\n  ? [a]\n  : 1\n");
+  EXPECT_NE(e2.find("key 'map'"), std::string::npos) << e2;
+}
+
+TEST(ConfigHardening, DuplicateKeysRefused) {
+  const std::string e = errorOf("map:\n  resolution: 0.3\n  resolution: 0.4\n");
+  EXPECT_NE(e.find("duplicate key 'map.resolution'"), std::string::npos) << e;
+  EXPECT_NE(errorOf("map: {}\nmap: {}\n").find("duplicate key 'map'"), std::string::npos);
+}
+
+TEST(ConfigHardening, ArticleInTypeErrors) {
+  const std::string e = errorOf("lidar:\n  channels: x\n");
+  EXPECT_NE(e.find("expected an integer"), std::string::npos) << e;
+}
+
+TEST(ConfigHardening, SizesCheckedAgainstLimitsBeforeAllocation) {
+  std::string e = setError({"lidar.channels=100000", "lidar.azimuth_samples=100000"});
+  EXPECT_NE(e.find("limits.max_rays_per_scan"), std::string::npos) << e;
+  e = setError({"render.width=100000"});
+  EXPECT_NE(e.find("render.width"), std::string::npos) << e;
+  EXPECT_NE(e.find("8192"), std::string::npos) << e;
+  e = setError({"render.height=100000"});
+  EXPECT_NE(e.find("render.height"), std::string::npos) << e;
+  e = setError({"map.resolution=1e-6"});
+  EXPECT_NE(e.find("map.resolution"), std::string::npos) << e;
+  EXPECT_NE(e.find("limits.max_ray_cells_per_scan"), std::string::npos) << e;
+  e = setError({"lidar.vertical_angles_deg=[1000, -1000]"});
+  EXPECT_NE(e.find("lidar.vertical_angles_deg"), std::string::npos) << e;
+  e = setError({"episode.duration_s=5e16"});
+  EXPECT_NE(e.find("limits.max_duration_s"), std::string::npos) << e;
+  e = setError({"episode.duration_s=1e300"});
+  EXPECT_NE(e.find("limits.max_duration_s"), std::string::npos) << e;
+  // Raised limits let the same settings through.
+  EXPECT_EQ(setError({"render.width=10000", "limits.max_render_px=16384"}), "");
+}
+
+TEST(ConfigHardening, NoHugeNumbersInMessages) {
+  // A range error prints the value in 6 digits, not DBL_MAX's 309.
+  const std::string e = setError({"map.resolution=-1.7976931348623157e308"});
+  EXPECT_NE(e.find("map.resolution"), std::string::npos);
+  EXPECT_LT(e.size(), 200u) << e;
+}
+
+TEST(ConfigHardening, ResolutionAgainstWorldExtent) {
+  Config c;
+  World w;
+  w.name = "wide";
+  w.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(-1000, -1000, -1), Eigen::Vector3d(1000, 1000, 10));
+  w.mesh.vertices = {{-1000, -1000, 0}, {1000, -1000, 0}, {0, 1000, 0}};
+  w.mesh.triangles = {{0, 1, 2}};
+  EXPECT_NO_THROW(validateConfigForWorld(c, w, "config"));
+  c.map.resolution = 0.01;  // 1002 m / 0.01 m = 100,200 cells > OctoMap's 32768
+  try {
+    validateConfigForWorld(c, w, "config");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("map.resolution"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("32768"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigHardening, TextEntryPointNamesOrigin) {
+  Config c;
+  try {
+    applyConfigText(c, "map: [1", "fuzz-input");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("fuzz-input: malformed YAML", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace

@@ -230,4 +230,14 @@ TEST(Tessellate, AppendOffsetsIndices) {
 }
 
 }  // namespace
+
+TEST(Tessellate, HugeSizesAreRefusedNotOverflowed) {
+  // Issue 17: (hi - lo) / max_edge beyond an int was undefined behaviour in breaks().
+  EXPECT_THROW(tess::box(Eigen::Vector3d(3e10, 20, 1)), std::length_error);
+  EXPECT_THROW(tess::cylinder(1, 1e13, 16), std::length_error);
+  EXPECT_THROW(tess::ramp(2, 2, 1.1e13), std::length_error);
+  EXPECT_THROW(tess::slab(Eigen::Vector2d(3e10, 2), 1, {}), std::length_error);
+  EXPECT_NO_THROW(tess::box(Eigen::Vector3d(2000, 20, 1)));
+}
+
 }  // namespace explore

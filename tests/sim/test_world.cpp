@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace explore {
 namespace {
@@ -305,6 +308,126 @@ TEST(World, MissingWorldFile) {
 TEST(World, CommittedBadFixture) {
   const std::string msg = errorOf(kData + "bad_box_size.yaml");
   EXPECT_NE(msg.find("bad_box_size.yaml: item 3 (box): key 'size': must be positive"), std::string::npos) << msg;
+}
+
+
+// Issue 17's reproducers: refused before any large allocation, in well under a second,
+// naming the item, the key and the limit.
+struct LimitCase {
+  const char* name;
+  std::string yaml;
+  std::vector<std::string> expect;
+  friend void PrintTo(const LimitCase& c, std::ostream* os) { *os << c.name; }
+};
+
+class WorldLimits : public testing::TestWithParam<LimitCase> {};
+
+TEST_P(WorldLimits, RefusedQuicklyNamingKeyAndLimit) {
+  const LimitCase& c = GetParam();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string msg = errorOf(writeWorld(std::string("limit_") + c.name, c.yaml));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& e : c.expect) EXPECT_NE(msg.find(e), std::string::npos) << "'" << e << "' not in: " << msg;
+  EXPECT_LT(s, 2.0) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Issue17, WorldLimits,
+    testing::Values(
+        LimitCase{"box_3e10", withItems("  - {type: box, size: [3e10, 20, 1]}\n"),
+                  {"item 1 (box): key 'size'", "limits.max_world_extent_m"}},
+        LimitCase{"box_1e6", withItems("  - {type: box, size: [1e6, 1, 1], position: [0, 5, 0]}\n"),
+                  {"item 1 (box): key 'size'", "limits.max_world_extent_m"}},
+        LimitCase{"box_2e4", withItems("  - {type: box, size: [2e4, 1, 1], position: [0, 5, 0]}\n"),
+                  {"item 1 (box): key 'size'", "limits.max_world_extent_m"}},
+        LimitCase{"cylinder_1e7", withItems("  - {type: cylinder, radius: 1, height: 1e7, position: [5, 5, 0]}\n"),
+                  {"item 1 (cylinder): key 'height'", "limits.max_world_extent_m"}},
+        LimitCase{"ramp_steep", withItems("  - {type: ramp, length: 2, width: 2, angle_deg: 89.99999999999}\n"),
+                  {"item 1 (ramp): key 'angle_deg'", "limits.max_world_extent_m"}},
+        LimitCase{"ramp_89_9999999", withItems("  - {type: ramp, length: 2, width: 2, angle_deg: 89.9999999}\n"),
+                  {"item 1 (ramp): key 'angle_deg'", "limits.max_world_extent_m"}},
+        LimitCase{"slab_3e10", withItems("  - {type: slab, size: [3e10, 2], thickness: 1, position: [0, 0, 3]}\n"),
+                  {"item 1 (slab): key 'size'", "limits.max_world_extent_m"}},
+        LimitCase{"boxes_1e5_apart", withItems("  - {type: box, size: [1, 1, 1], position: [5, 5, 0]}\n"
+                                               "  - {type: box, size: [1, 1, 1], position: [100005, 5, 0]}\n"),
+                  {"item 2 (box): key 'position'", "limits.max_abs_coordinate_m"}},
+        LimitCase{"boxes_2e4_apart", withItems("  - {type: box, size: [1, 1, 1], position: [5, 5, 0]}\n"
+                                               "  - {type: box, size: [1, 1, 1], position: [20005, 5, 0]}\n"),
+                  {"item 2 (box): key 'position'", "limits.max_world_extent_m"}},
+        LimitCase{"bounds_1e300", "name: t\nbounds: {min: [-1e300, -10, -1], max: [10, 10, 4]}\n"
+                                  "start: {x: 0, y: 0}\nitems:\n" + std::string(kFloor),
+                  {"key 'bounds'", "limits.max_abs_coordinate_m"}},
+        LimitCase{"heightfield_big", withItems("  - {type: heightfield, size: [4000, 4000], cell: 1, "
+                                               "procedural: {seed: 1, amplitude: 1, wavelength: 10}}\n"),
+                  {"item 1 (heightfield): key 'size'", "limits.max_world_extent_m"}},
+        LimitCase{"heightfield_cells", withItems("  - {type: heightfield, size: [1500, 1500], cell: 0.5, "
+                                                 "procedural: {seed: 1, amplitude: 1, wavelength: 10}}\n"),
+                  {"item 1 (heightfield)", "limits.max_item_triangles"}},
+        LimitCase{"non_scalar_key", std::string(kHeader) + "? [a]\n: 1\nitems:\n" + kFloor,
+                  {"a key must be a plain name"}},
+        LimitCase{"non_scalar_item_key", withItems("  - {type: box, size: [1, 1, 1], [a]: 1}\n"),
+                  {"item 1 (box)", "a key must be a plain name"}}),
+    [](const testing::TestParamInfo<LimitCase>& info) { return std::string(info.param.name); });
+
+TEST(WorldLimits, LimitsAreParameters) {
+  Limits l;
+  l.max_world_extent_m = 10;
+  const std::string path = writeWorld("limit_param", withItems("  - {type: box, size: [1, 1, 1], position: [5, 5, 0]}\n"));
+  EXPECT_NO_THROW(loadWorld(path));
+  try {
+    loadWorld(path, l);
+    FAIL() << "a 20 m floor passed a 10 m extent limit";
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.max_world_extent_m"), std::string::npos) << e.what();
+  }
+  l = Limits();
+  l.max_total_triangles = 20;  // the floor box alone has 24
+  try {
+    loadWorld(path, l);
+    FAIL();
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.max_total_triangles"), std::string::npos) << e.what();
+  }
+  l = Limits();
+  l.max_ground_truth_cells = 100;
+  try {
+    loadWorld(path, l);
+    FAIL();
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.max_ground_truth_cells"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WorldLimits, DirectoryAsWorldOrMeshNamesTheFile) {
+  const std::string dir = testing::TempDir() + "explore_world_dir";
+  std::filesystem::create_directories(dir);
+  std::string msg = errorOf(dir);
+  EXPECT_NE(msg.find(dir), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+  msg = errorOf(writeWorld("mesh_dir", withItems("  - {type: mesh, file: " + dir + "}\n")));
+  EXPECT_NE(msg.find("item 1 (mesh): key 'file'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+}
+
+TEST(WorldLimits, HugeSparseMeshFileRefusedBySize) {
+  const std::string obj = testing::TempDir() + "explore_sparse.obj";
+  {
+    std::ofstream(obj) << "v 0 0 0\n";
+  }
+  std::filesystem::resize_file(obj, std::uintmax_t(20) << 30);  // 20 GB, sparse: no disk used
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string msg = errorOf(writeWorld("sparse", withItems("  - {type: mesh, file: " + obj + "}\n")));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  std::filesystem::remove(obj);
+  EXPECT_NE(msg.find("limits.max_mesh_file_bytes"), std::string::npos) << msg;
+}
+
+TEST(WorldLimits, GroundTruthWithHugeBoundsIsDefined) {
+  // Built by hand (the loader refuses such bounds): the volume clips the bounds to the mesh.
+  World w;
+  w.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(-1e300, -1e300, -1e300), Eigen::Vector3d(1e300, 1e300, 1e300));
+  w.mesh = loadWorld(writeWorld("gt_ok", withItems(""))).mesh;
+  EXPECT_GT(groundTruthSurfaceVolume(w), 0.0);
 }
 
 }  // namespace
