@@ -1,8 +1,10 @@
 #include "sim/episode.hpp"
 
 #include "detector/map.hpp"
+#include "sim/checked_file.hpp"
 #include "sim/lidar.hpp"
 #include "sim/metrics.hpp"
+#include "sim/run_recorder.hpp"
 #include "sim/vehicle.hpp"
 
 #include <octomap/OcTree.h>
@@ -10,17 +12,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <unordered_set>
 #include <vector>
 
 namespace explore {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -30,47 +28,11 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Fixed-precision formatting keeps the CSV files byte-identical across runs.
-std::string num(double v, int precision = 4) {
-  if (!std::isfinite(v)) return "nan";
+std::string fixed(double v, int precision) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", precision, v);
   return buf;
 }
-
-std::string jsonNum(double v, int precision = 4) { return std::isfinite(v) ? num(v, precision) : "null"; }
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-void writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.flush();
-  if (!out) throw EpisodeError("cannot write " + path);
-}
-
-const char* kRunFiles[] = {"metrics.csv", "trajectory.csv", "windows.csv", "summary.json",
-                           "config.yaml", "map.bt"};
 
 std::string hms(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--";
@@ -110,51 +72,10 @@ void seedStartGround(OccupancyMap& map, const Pose& start, double radius) {
     }
 }
 
-}  // namespace
-
-std::uint64_t deriveSeed(std::uint64_t run_seed, std::uint64_t stream) {
-  // splitmix64 of (seed, stream): independent, well-mixed streams from one seed.
-  std::uint64_t z = run_seed * 0x9E3779B97F4A7C15ull + stream * 0xD1B54A32D192ED03ull + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-void prepareRunDirectory(const std::string& dir, bool force) {
-  if (dir.empty()) throw EpisodeError("--out: empty run directory name");
-  std::error_code ec;
-  const fs::path p(dir);
-  if (fs::exists(p, ec)) {
-    if (!fs::is_directory(p, ec)) throw EpisodeError("--out " + dir + ": exists and is not a directory");
-    if (!fs::is_empty(p, ec)) {
-      if (!force) throw EpisodeError("--out " + dir + ": directory is not empty (use --force to overwrite)");
-      // Remove only what a run writes, so that nothing else of the user's is lost.
-      for (const char* f : kRunFiles) fs::remove(p / f, ec);
-      if (fs::is_directory(p / "snapshots", ec))
-        for (const auto& e : fs::directory_iterator(p / "snapshots", ec))
-          if (e.path().extension() == ".png") fs::remove(e.path(), ec);
-    }
-  } else {
-    fs::create_directories(p, ec);
-    if (ec) throw EpisodeError("--out " + dir + ": cannot create directory: " + ec.message());
-  }
-  // Writable?
-  const fs::path probe = p / ".explore_write_test";
-  {
-    std::ofstream t(probe);
-    if (!t) throw EpisodeError("--out " + dir + ": directory is not writable");
-  }
-  fs::remove(probe, ec);
-}
-
-std::string snapshotName(ViewKind view, double time_s) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s_%06lds.png", view == ViewKind::TopDown ? "topdown" : "oblique",
-                std::lround(time_s));
-  return buf;
-}
-
-namespace {
+// Sim time between checkpoints of summary.json (status `running`), so that a run
+// killed by SIGKILL is recognisable; at the measured RTF of 20-45 that is about
+// once per wall second, a few hundred bytes each.
+constexpr double kCheckpointEvery_s = 30.0;
 
 // Explored 0.5 m voxels with the sim time each was first seen (snapshot colouring).
 // Kept apart from ExploredVolume, and only when snapshots are on.
@@ -183,299 +104,336 @@ class SeenVoxels {
   std::vector<float> first_seen_;
 };
 
+// The CMU metrics of a run: explored volume (every hit, any range), the part of it
+// inside the world's bounds against the ground truth (coverage), and distance.
+class Scoring {
+ public:
+  // Dense over the mesh's extent (every hit lies on the mesh), same counts as a hash set.
+  explicit Scoring(const World& world)
+      : bounds_(world.bounds),
+        ground_truth_m3_(groundTruthSurfaceVolume(world)),
+        explored_(0.5, world.mesh.bounds()),
+        in_bounds_(0.5, world.mesh.bounds()) {}
+
+  void addScan(const Scan& scan) {
+    explored_.addScan(scan);
+    for (const ScanRay& r : scan.rays)
+      if (r.hit && bounds_.contains(r.p_world.cast<double>())) in_bounds_.addPoint(r.p_world);
+  }
+  void addPosition(const Eigen::Vector3d& p) { travel_.update(p); }
+
+  double groundTruth() const { return ground_truth_m3_; }
+  double explored() const { return explored_.volume(); }
+  double inBounds() const { return in_bounds_.volume(); }
+  double coverage() const { return ground_truth_m3_ > 0 ? in_bounds_.volume() / ground_truth_m3_ : 0; }
+  double traveled() const { return travel_.distance(); }
+
+ private:
+  Eigen::AlignedBox3d bounds_;
+  double ground_truth_m3_;
+  ExploredVolume explored_;
+  ExploredVolume in_bounds_;
+  TravelDistance travel_;
+};
+
+// One closed-loop run: each physics tick senses (at the LiDAR's rate), maps, scores
+// and records, checks the vehicle, plans (at the planning period) and acts. The
+// stages are the member functions below; the run files are the recorder's.
+class Episode {
+ public:
+  Episode(const World& world, const Config& config, const EpisodeOptions& options, Autonomy& autonomy,
+          Renderer* renderer)
+      : world_(world),
+        config_(config),
+        options_(options),
+        autonomy_(autonomy),
+        renderer_(renderer),
+        recorder_(options.out_dir),
+        scene_(world),  // upright cylinders as exact prisms: the fast path for forests
+        lidar_(scene_, config.lidar, deriveSeed(options.seed, kLidarSeedStream)),
+        vehicle_(world.mesh, world.start, config.vehicle),
+        map_(config.map),
+        scoring_(world) {
+    sum_.world = world.name;
+    sum_.detector = options.detector;
+    sum_.seed = options.seed;
+    sum_.duration_s = config.episode.duration_s;
+    sum_.ground_truth_volume_m3 = scoring_.groundTruth();
+    // Fell off the geometry (or through it): beyond the mesh's extent by 2 m.
+    outer_ = world.mesh.bounds();
+    outer_.min() -= Eigen::Vector3d(2, 2, 2);
+    outer_.max() += Eigen::Vector3d(2, 2, 2);
+    // The physics step is the tick; the LiDAR, planning, snapshots and checkpoints fire
+    // every fixed number of ticks (integer counts: no drift).
+    const double hz = 1.0 / vehicle_.dt();
+    scan_every_ = std::max(1L, std::lround(hz / config.lidar.rate_hz));
+    plan_every_ = std::max(1L, std::lround(config.episode.planning_period_s * hz));
+    end_tick_ = std::lround(config.episode.duration_s * hz);
+    snapshots_ = renderer && config.episode.snapshot_every_s > 0;
+    snapshot_every_ = snapshots_ ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz)) : 0;
+    checkpoint_every_ = std::max(1L, std::lround(kCheckpointEvery_s * hz));
+  }
+
+  EpisodeSummary run() {
+    recorder_.writeConfig(config_);
+    checkpoint();  // status `running` from the start
+    sum_.status = "timeout";
+    sum_.reason = "duration reached";
+    try {
+      loop();
+    } catch (const FileWriteError& e) {
+      end("error", std::string(e.what()) + " (at t=" + fixed(tick_ * vehicle_.dt(), 3) + " s)");
+    } catch (const std::exception& e) {
+      end("error", std::string("exception at t=") + fixed(tick_ * vehicle_.dt(), 3) + " s: " + e.what());
+    }
+    finish();
+    return sum_;
+  }
+
+ private:
+  void loop() {
+    for (;; ++tick_) {
+      const double t = tick_ * vehicle_.dt();
+      if (tick_ % scan_every_ == 0) {
+        sense(t);
+        record(t);
+      }
+      if (snapshots_ && tick_ > 0 && tick_ % snapshot_every_ == 0) snapshot(t);
+      if (tick_ > 0 && tick_ % checkpoint_every_ == 0) checkpoint();
+      if (tick_ >= end_tick_) return;
+      if (stopRequested()) return;
+      const Pose pose = vehicle_.pose();
+      if (vehicleFault(pose, t)) return;
+      if (tick_ % plan_every_ == 0 && have_scan_ && plan(pose, t)) return;
+      act(pose, t);
+      progress(t, false);
+    }
+  }
+
+  // Sense and map: one LiDAR scan into the robot's map (and the autonomy's perception).
+  void sense(double t) {
+    auto t0 = Clock::now();
+    lidar_.scan(vehicle_.sensorPose(), t, scan_);
+    have_scan_ = true;
+    sum_.stages.lidar += secondsSince(t0);
+    t0 = Clock::now();
+    map_.insertScan(scan_);
+    if (tick_ == 0) seedStartGround(map_, vehicle_.pose(), config_.episode.start_ground_radius);
+    sum_.stages.map_insert += secondsSince(t0);
+  }
+
+  // Score and record the scan: metrics.csv and trajectory.csv rows.
+  void record(double t) {
+    const auto t0 = Clock::now();
+    autonomy_.observe(scan_, vehicle_.pose());
+    scoring_.addScan(scan_);
+    const Pose pose = vehicle_.pose();
+    // Kept incrementally by the map's insertion: per scan, no walk over the tree.
+    recorder_.metricsRow(t, scoring_.explored(), map_.knownVolume(), scoring_.coverage(), scoring_.traveled(),
+                         pending_runtime_ms_);
+    recorder_.trajectoryRow(t, pose);
+    pending_runtime_ms_ = 0;
+    ++sum_.scans;
+    sum_.stages.metrics += secondsSince(t0);
+    if (snapshots_) {
+      seen_.addScan(scan_, t);
+      trail_.push_back(pose.position);
+    }
+  }
+
+  bool stopRequested() {
+    if (!options_.interrupt || !options_.interrupt->load(std::memory_order_relaxed)) return false;
+    if (options_.stop_signal && options_.stop_signal->load() == SIGTERM)
+      end("terminated", "terminated by SIGTERM");
+    else
+      end("interrupted", "interrupted by the user");
+    return true;
+  }
+
+  bool vehicleFault(const Pose& pose, double t) {
+    if (!pose.position.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch))
+      return end("error", "vehicle pose is not finite at t=" + fixed(t, 3) + " s");
+    if (std::cos(pose.roll) * std::cos(pose.pitch) < std::cos(60.0 * M_PI / 180.0))
+      return end("error", "vehicle flipped at t=" + fixed(t, 3) + " s (roll " + fixed(pose.roll * 180 / M_PI, 1) +
+                              " deg, pitch " + fixed(pose.pitch * 180 / M_PI, 1) + " deg)");
+    // The exploration bounds may be smaller than the ground, and driving there is no fault.
+    if (!outer_.contains(pose.position))
+      return end("error", "vehicle left the world at t=" + fixed(t, 3) + " s (" + fixed(pose.position.x(), 2) +
+                              ", " + fixed(pose.position.y(), 2) + ", " + fixed(pose.position.z(), 2) + ")");
+    return false;
+  }
+
+  // Plan: one detector window and planner update; true when no frontier is left.
+  bool plan(const Pose& pose, double t) {
+    const PlanningInput in{map_, scan_, pose, t};
+    if (auto rec = autonomy_.plan(in)) {
+      recorder_.windowRow(sum_.windows, t, *rec);
+      ++sum_.windows;
+      attempts_sum_ += rec->stats.attempts;
+      successes_sum_ += rec->stats.successes;
+      window_ms_sum_ += rec->stats.duration_ms;
+      planner_ms_sum_ += rec->planner_ms;
+      pending_runtime_ms_ += rec->detector_ms + rec->view_ms + rec->planner_ms;
+      sum_.stages.view += rec->view_ms / 1000.0;
+      sum_.stages.detector += rec->detector_ms / 1000.0;
+      sum_.stages.planner += rec->planner_ms / 1000.0;
+    }
+    if (autonomy_.complete()) return end("complete", "no frontier left");
+    return false;
+  }
+
+  // Act: this step's command through the physics.
+  void act(const Pose& pose, double t) {
+    const double dt = vehicle_.dt();
+    const VelocityCommand cmd = autonomy_.command(pose, t, dt);
+    vehicle_.setCommand(cmd.forward, cmd.yaw_rate);
+    const auto t0 = Clock::now();
+    vehicle_.step();
+    sum_.stages.physics += secondsSince(t0);
+    if (vehicle_.collisions() > long(sum_.collision_times_s.size()) && sum_.collision_times_s.size() < 100)
+      sum_.collision_times_s.push_back((tick_ + 1) * dt);
+    scoring_.addPosition(vehicle_.pose().position);
+  }
+
+  void snapshot(double t) {
+    const auto t0 = Clock::now();
+    SnapshotData d;
+    d.time_s = t;
+    d.title = world_.name + " / " + options_.detector + " / seed " + std::to_string(options_.seed);
+    d.robot = vehicle_.pose();
+    d.trajectory = trail_;
+    d.explored = seen_.centres();
+    d.explored_first_seen_s = seen_.firstSeen();
+    d.window = autonomy_.lastWindow();
+    d.explored_volume_m3 = scoring_.explored();
+    last_snapshot_t_ = t;  // also when a write fails: it is not retried at the end
+    recorder_.writeSnapshot(renderer_->render(d, ViewKind::TopDown), ViewKind::TopDown, t);
+    if (config_.render.oblique) recorder_.writeSnapshot(renderer_->render(d, ViewKind::Oblique), ViewKind::Oblique, t);
+    sum_.stages.snapshot += secondsSince(t0);
+  }
+
+  // summary.json as it stands, with status `running`.
+  void checkpoint() {
+    EpisodeSummary s = sum_;
+    fill(s, tick_ * vehicle_.dt());
+    s.status = "running";
+    s.reason = "running (checkpoint at t=" + fixed(s.sim_time_s, 3) + " s)";
+    recorder_.writeSummary(s);
+  }
+
+  void progress(double t, bool final_line) {
+    if (!options_.progress) return;
+    if (!final_line && secondsSince(last_progress_) < config_.episode.progress_every_s) return;
+    last_progress_ = Clock::now();
+    const double wall = secondsSince(wall0_);
+    const double rtf = wall > 0 ? t / wall : 0;
+    const double eta = rtf > 0 ? (config_.episode.duration_s - t) / rtf : NAN;
+    std::fprintf(stderr, "\r  sim %7.1f / %.0f s  explored %9.1f m3  RTF %6.1f  ETA %s   ", t,
+                 config_.episode.duration_s, scoring_.explored(), rtf, final_line ? "00:00" : hms(eta).c_str());
+    if (final_line) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+  // Ends the run (the first reason wins over later errors); true, for `return end(...)`.
+  bool end(const std::string& status, const std::string& reason) {
+    if (sum_.status == "error") return true;
+    sum_.status = status;
+    sum_.reason = reason;
+    return true;
+  }
+
+  // The summary's totals at sim time `sim_time_s`.
+  void fill(EpisodeSummary& s, double sim_time_s) const {
+    s.sim_time_s = sim_time_s;
+    s.explored_volume_m3 = scoring_.explored();
+    s.known_volume_m3 = map_.knownVolume();
+    s.explored_in_bounds_m3 = scoring_.inBounds();
+    s.coverage = scoring_.coverage();
+    s.traveled_m = scoring_.traveled();
+    s.efficiency_m3_per_s = s.sim_time_s > 0 ? s.explored_volume_m3 / s.sim_time_s : 0;
+    if (s.windows > 0) {
+      s.mean_attempts_per_window = attempts_sum_ / s.windows;
+      s.mean_successes_per_window = successes_sum_ / s.windows;
+      s.mean_window_ms = window_ms_sum_ / s.windows;
+      s.mean_planner_ms = planner_ms_sum_ / s.windows;
+    }
+    s.collisions = vehicle_.collisions();
+    s.goals_abandoned = autonomy_.goalsAbandoned();
+    s.safety_vetoes = autonomy_.safetyVetoes();
+    s.stages.planner += autonomy_.commandSeconds();
+    s.wall_time_s = secondsSince(wall0_);
+    s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0;
+  }
+
+  // The end of every run: CSVs closed, the last snapshot, map.bt, summary.json. A
+  // write error here ends the run as an error too; only a failed summary.json throws.
+  void finish() {
+    const double sim_time = tick_ * vehicle_.dt();
+    auto attempt = [&](auto&& write) {
+      try {
+        write();
+      } catch (const std::exception& e) {
+        end("error", e.what());
+      }
+    };
+    attempt([&] { recorder_.closeCsvs(); });
+    if (snapshots_ && last_snapshot_t_ != sim_time) attempt([&] { snapshot(sim_time); });
+    attempt([&] { recorder_.writeMap(map_); });
+    fill(sum_, sim_time);
+    progress(sum_.sim_time_s, true);
+    try {
+      recorder_.writeSummary(sum_);
+    } catch (const std::exception& e) {
+      // The cause comes first: a full disk fails the summary too.
+      throw EpisodeError(sum_.status == "error" ? sum_.reason + "; and " + e.what() : e.what());
+    }
+  }
+
+  const World& world_;
+  const Config& config_;
+  const EpisodeOptions& options_;
+  Autonomy& autonomy_;
+  Renderer* renderer_;
+  const Clock::time_point wall0_ = Clock::now();
+  RunRecorder recorder_;
+
+  // The simulated robot.
+  RayScene scene_;
+  Lidar lidar_;
+  Vehicle vehicle_;
+  OccupancyMap map_;
+  Scoring scoring_;
+  Eigen::AlignedBox3d outer_;
+
+  long tick_ = 0;
+  long scan_every_ = 1, plan_every_ = 1, end_tick_ = 0, snapshot_every_ = 0, checkpoint_every_ = 1;
+  bool snapshots_ = false;
+  Scan scan_;
+  bool have_scan_ = false;
+  double pending_runtime_ms_ = 0;  // planning-cycle runtime since the last metrics row
+  double window_ms_sum_ = 0, planner_ms_sum_ = 0, attempts_sum_ = 0, successes_sum_ = 0;
+  SeenVoxels seen_;
+  std::vector<Eigen::Vector3d> trail_;  // robot positions at the scan rate, for snapshots
+  double last_snapshot_t_ = -1;
+  Clock::time_point last_progress_ = Clock::now();
+  EpisodeSummary sum_;
+};
+
 }  // namespace
 
-std::string summaryToJson(const EpisodeSummary& s) {
-  std::ostringstream o;
-  o << "{\n";
-  o << "  \"world\": " << jsonString(s.world) << ",\n";
-  o << "  \"detector\": " << jsonString(s.detector) << ",\n";
-  o << "  \"seed\": " << s.seed << ",\n";
-  o << "  \"duration_s\": " << jsonNum(s.duration_s, 3) << ",\n";
-  o << "  \"sim_time_s\": " << jsonNum(s.sim_time_s, 3) << ",\n";
-  o << "  \"wall_time_s\": " << jsonNum(s.wall_time_s, 3) << ",\n";
-  o << "  \"real_time_factor\": " << jsonNum(s.real_time_factor, 2) << ",\n";
-  o << "  \"explored_volume_m3\": " << jsonNum(s.explored_volume_m3, 3) << ",\n";
-  o << "  \"known_volume_m3\": " << jsonNum(s.known_volume_m3, 3) << ",\n";
-  o << "  \"ground_truth_volume_m3\": " << jsonNum(s.ground_truth_volume_m3, 3) << ",\n";
-  o << "  \"explored_in_bounds_m3\": " << jsonNum(s.explored_in_bounds_m3, 3) << ",\n";
-  o << "  \"coverage\": " << jsonNum(s.coverage, 5) << ",\n";
-  o << "  \"traveled_m\": " << jsonNum(s.traveled_m, 3) << ",\n";
-  o << "  \"efficiency_m3_per_s\": " << jsonNum(s.efficiency_m3_per_s, 4) << ",\n";
-  o << "  \"scans\": " << s.scans << ",\n";
-  o << "  \"windows\": " << s.windows << ",\n";
-  o << "  \"mean_attempts_per_window\": " << jsonNum(s.mean_attempts_per_window, 2) << ",\n";
-  o << "  \"mean_successes_per_window\": " << jsonNum(s.mean_successes_per_window, 2) << ",\n";
-  o << "  \"mean_window_ms\": " << jsonNum(s.mean_window_ms, 3) << ",\n";
-  o << "  \"mean_planner_ms\": " << jsonNum(s.mean_planner_ms, 3) << ",\n";
-  o << "  \"collisions\": " << s.collisions << ",\n";
-  o << "  \"collision_times_s\": [";
-  for (size_t i = 0; i < s.collision_times_s.size(); ++i) o << (i ? ", " : "") << num(s.collision_times_s[i], 3);
-  o << "],\n";
-  o << "  \"goals_abandoned\": " << s.goals_abandoned << ",\n";
-  o << "  \"safety_vetoes\": " << s.safety_vetoes << ",\n";
-  o << "  \"status\": " << jsonString(s.status) << ",\n";
-  o << "  \"reason\": " << jsonString(s.reason) << ",\n";
-  const StageTimes& t = s.stages;
-  o << "  \"stage_wall_s\": {\"physics\": " << jsonNum(t.physics, 3) << ", \"lidar\": " << jsonNum(t.lidar, 3)
-    << ", \"map_insert\": " << jsonNum(t.map_insert, 3) << ", \"metrics\": " << jsonNum(t.metrics, 3)
-    << ", \"view\": " << jsonNum(t.view, 3) << ", \"detector\": " << jsonNum(t.detector, 3)
-    << ", \"planner\": " << jsonNum(t.planner, 3) << ", \"snapshot\": " << jsonNum(t.snapshot, 3) << "}\n";
-  o << "}\n";
-  return o.str();
+std::uint64_t deriveSeed(std::uint64_t run_seed, std::uint64_t stream) {
+  // splitmix64 of (seed, stream): independent, well-mixed streams from one seed.
+  std::uint64_t z = run_seed * 0x9E3779B97F4A7C15ull + stream * 0xD1B54A32D192ED03ull + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
 
 EpisodeSummary runEpisode(const World& world, const Config& config, const EpisodeOptions& options,
                           Autonomy& autonomy, Renderer* renderer) {
-  const auto wall0 = Clock::now();
   prepareRunDirectory(options.out_dir, options.force);
-  const fs::path dir(options.out_dir);
-  auto file = [&](const char* name) { return (dir / name).string(); };
-
-  EpisodeSummary sum;
-  sum.world = world.name;
-  sum.detector = options.detector;
-  sum.seed = options.seed;
-  sum.duration_s = config.episode.duration_s;
-  sum.ground_truth_volume_m3 = groundTruthSurfaceVolume(world);
-  StageTimes& st = sum.stages;
-
-  writeTextFile(file("config.yaml"), configToYaml(config));
-  CsvWriter metrics_csv(file("metrics.csv"),
-                        "time_s,explored_volume_m3,known_volume_m3,coverage,traveled_m,runtime_ms");
-  CsvWriter traj_csv(file("trajectory.csv"), "time_s,x,y,z,roll,pitch,yaw");
-  CsvWriter windows_csv(file("windows.csv"),
-                        "index,time_s,attempts,successes,nodes_kept,area_m2,eta_n,frontiers,duration_ms,"
-                        "detector_ms,view_ms,planner_ms,roadmap_nodes,local_frontiers,remembered_frontiers,"
-                        "has_goal,relocating");
-
-  // The simulated robot. The physics step is the tick; the LiDAR and the
-  // planning cycle fire every fixed number of ticks (integer counts: no drift).
-  RayScene scene(world);  // upright cylinders as exact prisms: the fast path for forests
-  Lidar lidar(scene, config.lidar, deriveSeed(options.seed, kLidarSeedStream));
-  Vehicle vehicle(world.mesh, world.start, config.vehicle);
-  OccupancyMap map(config.map);
-  // Dense over the mesh's extent (every hit lies on the mesh), same counts as a hash set.
-  const Eigen::AlignedBox3d mesh_box = world.mesh.bounds();
-  ExploredVolume explored(0.5, mesh_box);             // the CMU metric: every hit, at any range
-  ExploredVolume explored_in_bounds(0.5, mesh_box);   // hits inside the world bounds, for coverage
-  TravelDistance travel;
-
-  Eigen::AlignedBox3d outer = world.mesh.bounds();
-  outer.min() -= Eigen::Vector3d(2, 2, 2);
-  outer.max() += Eigen::Vector3d(2, 2, 2);
-
-  const double dt = vehicle.dt();
-  const double hz = 1.0 / dt;
-  const long scan_every = std::max(1L, std::lround(hz / config.lidar.rate_hz));
-  const long plan_every = std::max(1L, std::lround(config.episode.planning_period_s * hz));
-  const long end_tick = std::lround(config.episode.duration_s * hz);
-
-  const bool snapshots = renderer && config.episode.snapshot_every_s > 0;
-  const long snapshot_every =
-      snapshots ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz)) : 0;
-  SeenVoxels seen;
-  std::vector<Eigen::Vector3d> trail;  // robot positions at the scan rate, for snapshots
-  double last_snapshot_t = -1;
-  if (snapshots) fs::create_directories(dir / "snapshots");
-  auto snapshot = [&](double t) {
-    const auto t0 = Clock::now();
-    SnapshotData d;
-    d.time_s = t;
-    d.title = world.name + " / " + options.detector + " / seed " + std::to_string(options.seed);
-    d.robot = vehicle.pose();
-    d.trajectory = trail;
-    d.explored = seen.centres();
-    d.explored_first_seen_s = seen.firstSeen();
-    d.window = autonomy.lastWindow();
-    d.explored_volume_m3 = explored.volume();
-    writePng(renderer->render(d, ViewKind::TopDown), (dir / "snapshots" / snapshotName(ViewKind::TopDown, t)).string());
-    if (config.render.oblique)
-      writePng(renderer->render(d, ViewKind::Oblique),
-               (dir / "snapshots" / snapshotName(ViewKind::Oblique, t)).string());
-    last_snapshot_t = t;
-    st.snapshot += secondsSince(t0);
-  };
-
-  Scan scan;
-  bool have_scan = false;
-  double pending_runtime_ms = 0;  // planning-cycle runtime since the last metrics row
-  double window_ms_sum = 0, planner_ms_sum = 0, attempts_sum = 0, successes_sum = 0;
-  auto last_progress = Clock::now();
-  bool progress_shown = false;
-
-  auto progress = [&](double t, bool final_line) {
-    if (!options.progress) return;
-    const double wall = secondsSince(wall0);
-    const double rtf = wall > 0 ? t / wall : 0;
-    const double eta = rtf > 0 ? (config.episode.duration_s - t) / rtf : NAN;
-    std::fprintf(stderr, "\r  sim %7.1f / %.0f s  explored %9.1f m3  RTF %6.1f  ETA %s   ", t,
-                 config.episode.duration_s, explored.volume(), rtf, final_line ? "00:00" : hms(eta).c_str());
-    if (final_line) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-    progress_shown = true;
-  };
-
-  sum.status = "timeout";
-  sum.reason = "duration reached";
-  long tick = 0;
-  try {
-    for (;; ++tick) {
-      const double t = tick * dt;
-      if (tick % scan_every == 0) {
-        auto t0 = Clock::now();
-        lidar.scan(vehicle.sensorPose(), t, scan);
-        have_scan = true;
-        st.lidar += secondsSince(t0);
-        t0 = Clock::now();
-        map.insertScan(scan);
-        if (tick == 0) seedStartGround(map, vehicle.pose(), config.episode.start_ground_radius);
-        st.map_insert += secondsSince(t0);
-        t0 = Clock::now();
-        autonomy.observe(scan, vehicle.pose());
-        explored.addScan(scan);
-        for (const ScanRay& r : scan.rays)
-          if (r.hit && world.bounds.contains(r.p_world.cast<double>())) explored_in_bounds.addPoint(r.p_world);
-        const double ev = explored.volume();
-        const double coverage =
-            sum.ground_truth_volume_m3 > 0 ? explored_in_bounds.volume() / sum.ground_truth_volume_m3 : 0;
-        const Pose pose = vehicle.pose();
-        // Kept incrementally by the map's insertion: per scan, no walk over the tree.
-        const double known_m3 = map.knownVolume();
-        metrics_csv.row(num(t, 3) + "," + num(ev, 3) + "," + num(known_m3, 3) + "," +
-                        num(coverage, 5) + "," +
-                        num(travel.distance(), 3) + "," + num(pending_runtime_ms, 3));
-        traj_csv.row(num(t, 3) + "," + num(pose.position.x()) + "," + num(pose.position.y()) + "," +
-                     num(pose.position.z()) + "," + num(pose.roll) + "," + num(pose.pitch) + "," +
-                     num(pose.yaw));
-        pending_runtime_ms = 0;
-        ++sum.scans;
-        st.metrics += secondsSince(t0);
-        if (snapshots) {
-          seen.addScan(scan, t);
-          trail.push_back(pose.position);
-        }
-      }
-      if (snapshots && tick > 0 && tick % snapshot_every == 0) snapshot(t);
-      if (tick >= end_tick) break;
-      if (options.interrupt && options.interrupt->load(std::memory_order_relaxed)) {
-        sum.status = "interrupted";
-        sum.reason = "interrupted by the user";
-        break;
-      }
-
-      const Pose pose = vehicle.pose();
-      if (!pose.position.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch)) {
-        sum.status = "error";
-        sum.reason = "vehicle pose is not finite at t=" + num(t, 3) + " s";
-        break;
-      }
-      if (std::cos(pose.roll) * std::cos(pose.pitch) < std::cos(60.0 * M_PI / 180.0)) {
-        sum.status = "error";
-        sum.reason = "vehicle flipped at t=" + num(t, 3) + " s (roll " + num(pose.roll * 180 / M_PI, 1) +
-                     " deg, pitch " + num(pose.pitch * 180 / M_PI, 1) + " deg)";
-        break;
-      }
-      {
-        // Fell off the geometry (or through it): beyond the mesh's extent by 2 m. The
-        // exploration bounds may be smaller than the ground, and driving there is no fault.
-        if (!outer.contains(pose.position)) {
-          sum.status = "error";
-          sum.reason = "vehicle left the world at t=" + num(t, 3) + " s (" + num(pose.position.x(), 2) + ", " +
-                       num(pose.position.y(), 2) + ", " + num(pose.position.z(), 2) + ")";
-          break;
-        }
-      }
-
-      if (tick % plan_every == 0 && have_scan) {
-        const PlanningInput in{map, scan, pose, t};
-        if (auto rec = autonomy.plan(in)) {
-          const WindowStats& w = rec->stats;
-          windows_csv.row(std::to_string(sum.windows) + "," + num(t, 3) + "," + std::to_string(w.attempts) +
-                          "," + std::to_string(w.successes) + "," + std::to_string(w.nodes_kept) + "," +
-                          num(w.area_m2, 2) + "," + num(w.eta_n, 4) + "," + std::to_string(w.frontiers) + "," +
-                          num(w.duration_ms, 3) + "," + num(rec->detector_ms, 3) + "," + num(rec->view_ms, 3) +
-                          "," + num(rec->planner_ms, 3) + "," + std::to_string(rec->roadmap_nodes) + "," +
-                          std::to_string(rec->local_frontiers) + "," + std::to_string(rec->remembered_frontiers) +
-                          "," + (rec->has_goal ? "1" : "0") + "," + (rec->relocating ? "1" : "0"));
-          ++sum.windows;
-          attempts_sum += w.attempts;
-          successes_sum += w.successes;
-          window_ms_sum += w.duration_ms;
-          planner_ms_sum += rec->planner_ms;
-          pending_runtime_ms += rec->detector_ms + rec->view_ms + rec->planner_ms;
-          st.view += rec->view_ms / 1000.0;
-          st.detector += rec->detector_ms / 1000.0;
-          st.planner += rec->planner_ms / 1000.0;
-        }
-        if (autonomy.complete()) {
-          sum.status = "complete";
-          sum.reason = "no frontier left";
-          break;
-        }
-      }
-
-      const VelocityCommand cmd = autonomy.command(pose, t, dt);
-      vehicle.setCommand(cmd.forward, cmd.yaw_rate);
-      const auto t0 = Clock::now();
-      vehicle.step();
-      st.physics += secondsSince(t0);
-      if (vehicle.collisions() > long(sum.collision_times_s.size()) && sum.collision_times_s.size() < 100)
-        sum.collision_times_s.push_back((tick + 1) * dt);
-      travel.update(vehicle.pose().position);
-
-      if (options.progress &&
-          std::chrono::duration<double>(Clock::now() - last_progress).count() >= config.episode.progress_every_s) {
-        last_progress = Clock::now();
-        progress(t, false);
-      }
-    }
-  } catch (const std::exception& e) {
-    sum.status = "error";
-    sum.reason = std::string("exception at t=") + num(tick * dt, 3) + " s: " + e.what();
-  }
-
-  sum.sim_time_s = tick * dt;
-  if (snapshots && last_snapshot_t != sum.sim_time_s) {
-    try {
-      snapshot(sum.sim_time_s);
-    } catch (const std::exception& e) {
-      if (sum.status != "error") {
-        sum.status = "error";
-        sum.reason = std::string("final snapshot: ") + e.what();
-      }
-    }
-  }
-  sum.explored_volume_m3 = explored.volume();
-  sum.known_volume_m3 = map.knownVolume();
-  sum.explored_in_bounds_m3 = explored_in_bounds.volume();
-  sum.coverage = sum.ground_truth_volume_m3 > 0 ? sum.explored_in_bounds_m3 / sum.ground_truth_volume_m3 : 0;
-  sum.traveled_m = travel.distance();
-  sum.efficiency_m3_per_s = sum.sim_time_s > 0 ? sum.explored_volume_m3 / sum.sim_time_s : 0;
-  if (sum.windows > 0) {
-    sum.mean_attempts_per_window = attempts_sum / sum.windows;
-    sum.mean_successes_per_window = successes_sum / sum.windows;
-    sum.mean_window_ms = window_ms_sum / sum.windows;
-    sum.mean_planner_ms = planner_ms_sum / sum.windows;
-  }
-  sum.collisions = vehicle.collisions();
-  sum.goals_abandoned = autonomy.goalsAbandoned();
-  sum.safety_vetoes = autonomy.safetyVetoes();
-  st.planner += autonomy.commandSeconds();
-
-  try {
-    map.writeBinary(file("map.bt"));
-  } catch (const std::exception& e) {
-    if (sum.status != "error") {
-      sum.status = "error";
-      sum.reason = std::string("writing map.bt: ") + e.what();
-    }
-  }
-  sum.wall_time_s = secondsSince(wall0);
-  sum.real_time_factor = sum.wall_time_s > 0 ? sum.sim_time_s / sum.wall_time_s : 0;
-  if (progress_shown || options.progress) progress(sum.sim_time_s, true);
-  writeTextFile(file("summary.json"), summaryToJson(sum));
-  return sum;
+  Episode episode(world, config, options, autonomy, renderer);
+  return episode.run();
 }
 
 }  // namespace explore

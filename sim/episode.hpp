@@ -34,7 +34,10 @@ struct EpisodeOptions {
   std::string out_dir;           // run directory (created; must be empty unless force)
   bool force = false;            // allow a non-empty out_dir (our files in it are replaced)
   bool progress = false;         // progress line on stderr, rewritten with \r (terminal only)
-  const std::atomic<bool>* interrupt = nullptr;  // set by a SIGINT handler: stop cleanly
+  const std::atomic<bool>* interrupt = nullptr;  // set by a SIGINT/SIGTERM handler: stop cleanly
+  // The signal that set `interrupt`: SIGTERM ends as `terminated`, anything else as
+  // `interrupted` (null: interrupted).
+  const std::atomic<int>* stop_signal = nullptr;
 };
 // Duration, planning period and snapshot period come from config.episode.
 
@@ -75,7 +78,7 @@ struct EpisodeSummary {
   std::vector<double> collision_times_s;  // sim time of each collision event (first 100)
   long goals_abandoned = 0;
   long safety_vetoes = 0;  // physics steps whose command the safety layer replaced
-  std::string status;  // complete | timeout | interrupted | error
+  std::string status;  // running (while it runs) | complete | timeout | interrupted | terminated | error
   std::string reason;  // why the run ended, one line
   StageTimes stages;
 };

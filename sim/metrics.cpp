@@ -67,16 +67,11 @@ void TravelDistance::update(const Eigen::Vector3d& p) {
   }
 }
 
-CsvWriter::CsvWriter(const std::string& path, const std::string& header) : out_(path), path_(path) {
-  if (!out_) throw std::runtime_error("cannot open for writing: " + path);
-  out_ << header << '\n';
-  out_.flush();
+CsvWriter::CsvWriter(const std::string& path, const std::string& header)
+    : file_(std::make_unique<AppendFile>(path)) {
+  file_->write(header + '\n');
 }
 
-void CsvWriter::row(const std::string& line) {
-  out_ << line << '\n';
-  out_.flush();
-  if (!out_) throw std::runtime_error("write failed: " + path_);
-}
+void CsvWriter::row(const std::string& line) { file_->write(line + '\n'); }
 
 }  // namespace explore

@@ -1,9 +1,10 @@
 #pragma once
 // Ground-truth scoring of a run, exactly as the CMU environment computes it.
 #include "detector/types.hpp"
+#include "sim/checked_file.hpp"
 
 #include <cstdint>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -45,15 +46,17 @@ class TravelDistance {
   double distance_ = 0.0;
 };
 
-// CSV file that flushes every row, so a killed run still leaves a valid file.
+// CSV file written a whole row at a time, straight to the OS, so a killed run still
+// leaves a valid file. Failed writes throw FileWriteError (file and OS reason), and
+// leave the file valid up to the last whole row.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::string& header);
   void row(const std::string& line);
+  void close() { file_->close(); }
 
  private:
-  std::ofstream out_;
-  std::string path_;
+  std::unique_ptr<AppendFile> file_;
 };
 
 }  // namespace explore

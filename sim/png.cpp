@@ -1,6 +1,8 @@
 // PNG IO with stb (static functions, so no symbol clashes with other stb users).
 #include "sim/render.hpp"
 
+#include "sim/checked_file.hpp"
+
 #include <stdexcept>
 
 #define STB_IMAGE_WRITE_STATIC
@@ -17,8 +19,14 @@ void writePng(const Image& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     throw std::runtime_error("writePng: " + path + ": image is empty or its size is inconsistent");
-  if (!stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3))
-    throw std::runtime_error("writePng: cannot write " + path);
+  // Encoded in memory, then written with every write and close checked (stb's own
+  // file writer ignores both), to a temporary name: a PNG is whole or absent.
+  int len = 0;
+  unsigned char* png = stbi_write_png_to_mem(image.rgb.data(), image.width * 3, image.width, image.height, 3, &len);
+  if (!png) throw std::runtime_error("writePng: " + path + ": cannot encode the image");
+  const std::string bytes(reinterpret_cast<const char*>(png), static_cast<std::size_t>(len));
+  STBIW_FREE(png);
+  writeFileAtomically(path, bytes);
 }
 
 Image readPng(const std::string& path) {

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -241,6 +243,53 @@ TEST(Episode, SameSeedIsByteIdenticalAnotherSeedDiffers) {
   // Counters of every window too (everything but the wall-clock durations).
   const std::string wa = readFile(a + "/windows.csv"), wb = readFile(b + "/windows.csv");
   for (int col : {0, 1, 2, 3, 4, 5, 6, 7}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
+}
+
+
+// Issue 17: a running run is recognisable by its summary.json (status `running`,
+// rewritten every 30 s of sim time), and SIGTERM ends it as `terminated`.
+class SummaryWatcher : public CircleDriver {
+ public:
+  explicit SummaryWatcher(std::string dir) : dir_(std::move(dir)) {}
+  std::optional<WindowRecord> plan(const PlanningInput& in) override {
+    if (in.time_s < 1e-9 || std::abs(in.time_s - 31.0) < 1e-6) seen.push_back(readFile(dir_ + "/summary.json"));
+    return CircleDriver::plan(in);
+  }
+  std::vector<std::string> seen;
+
+ private:
+  std::string dir_;
+};
+
+TEST(EpisodeHardening, SummaryIsRunningWhileTheRunGoes) {
+  const Config c = roomConfig(40.0);
+  EpisodeOptions o;
+  o.out_dir = tempDir("running");
+  SummaryWatcher driver(o.out_dir);
+  const EpisodeSummary s = runEpisode(room(), c, o, driver);
+  EXPECT_EQ(s.status, "timeout");
+  ASSERT_EQ(driver.seen.size(), 2u);
+  EXPECT_NE(driver.seen[0].find("\"status\": \"running\""), std::string::npos) << driver.seen[0];
+  EXPECT_NE(driver.seen[1].find("\"status\": \"running\""), std::string::npos) << driver.seen[1];
+  EXPECT_NE(driver.seen[1].find("\"sim_time_s\": 30.000"), std::string::npos) << driver.seen[1];
+  EXPECT_NE(readFile(o.out_dir + "/summary.json").find("\"status\": \"timeout\""), std::string::npos);
+  for (const auto& e : fs::directory_iterator(o.out_dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(EpisodeHardening, SigtermEndsTerminated) {
+  const Config c = roomConfig(10.0);
+  CircleDriver driver;
+  std::atomic<bool> stop{true};
+  std::atomic<int> sig{SIGTERM};
+  EpisodeOptions o;
+  o.out_dir = tempDir("terminated");
+  o.interrupt = &stop;
+  o.stop_signal = &sig;
+  const EpisodeSummary s = runEpisode(room(), c, o, driver);
+  EXPECT_EQ(s.status, "terminated");
+  EXPECT_NE(s.reason.find("SIGTERM"), std::string::npos) << s.reason;
+  EXPECT_NE(readFile(o.out_dir + "/summary.json").find("\"status\": \"terminated\""), std::string::npos);
 }
 
 }  // namespace
