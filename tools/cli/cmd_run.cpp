@@ -7,6 +7,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -20,21 +23,52 @@ namespace explore::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};  // which signal set g_interrupted (SIGINT or SIGTERM)
 
-extern "C" void onSigint(int) { g_interrupted.store(true); }
+extern "C" void onStopSignal(int sig) {
+  g_signal.store(sig);
+  g_interrupted.store(true);
+}
 
 struct RunArgs {
   std::string world;
   std::string detector;
-  std::uint64_t seed = 1;
-  double duration = -1;        // < 0: from the config (episode.duration_s)
+  std::string seed = "1";
+  std::string duration;        // empty: from the config (episode.duration_s)
   std::string out;
   std::vector<std::string> configs;
   std::vector<std::string> sets;
   bool force = false;
-  double snapshot_every = -1;  // < 0: from the config (episode.snapshot_every_s)
+  std::string snapshot_every;  // empty: from the config (episode.snapshot_every_s)
   bool quiet = false;
 };
+
+struct FlagError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A seed is a plain decimal in [0, 2^64 - 1]: strtoull alone takes "-1" as 2^64 - 1
+// and saturates on overflow.
+std::uint64_t parseSeed(const std::string& s) {
+  const bool digits = !s.empty() && s.size() <= 20 && s.find_first_not_of("0123456789") == std::string::npos;
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(s.c_str(), nullptr, 10) : 0;
+  if (!digits || errno == ERANGE)
+    throw FlagError("--seed: expected an integer in [0, 18446744073709551615], got '" + s + "'");
+  return v;
+}
+
+// Seconds: a finite number, > 0 (or >= 0 with allow_zero); the upper limit is
+// limits.max_duration_s, checked with the rest of the config.
+double parseSeconds(const std::string& flag, const std::string& s, bool allow_zero) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = s.empty() ? NAN : std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v) || errno == ERANGE || v < 0 || (v == 0 && !allow_zero))
+    throw FlagError(flag + ": expected a finite number of seconds " + (allow_zero ? ">= 0" : "> 0") + ", got '" +
+                    s + "'");
+  return v;
+}
 
 std::string number(double v) {
   char buf[64];
@@ -45,13 +79,23 @@ std::string number(double v) {
 int runCommand(const RunArgs& a) {
   World world;
   Config config;
+  std::uint64_t seed = 0;
   try {
-    world = loadWorld(a.world);
+    seed = parseSeed(a.seed);
     std::vector<std::string> sets = a.sets;
     // The flags are settings too: appended last so that config.yaml shows them.
-    if (a.duration >= 0) sets.push_back("episode.duration_s=" + number(a.duration));
-    if (a.snapshot_every >= 0) sets.push_back("episode.snapshot_every_s=" + number(a.snapshot_every));
+    if (!a.duration.empty()) sets.push_back("episode.duration_s=" + number(parseSeconds("--duration", a.duration, false)));
+    if (!a.snapshot_every.empty())
+      sets.push_back("episode.snapshot_every_s=" + number(parseSeconds("--snapshot-every", a.snapshot_every, true)));
+    // The world's limits come from the user's files and --set alone (the layered config
+    // needs the world's name); the full config is checked against the world before
+    // anything is written.
+    Config user;
+    for (const auto& f : a.configs) applyConfigFile(user, f);
+    for (const auto& set : sets) applyConfigSet(user, set);
+    world = loadWorld(a.world, user.limits);
     config = loadRunConfig(world.name, a.detector, a.configs, sets);
+    validateConfigForWorld(config, world, a.configs.empty() ? "config" : a.configs.back());
     prepareRunDirectory(a.out, a.force);
   } catch (const std::exception& e) {
     std::cerr << "explore: error: " << e.what() << "\n";
@@ -60,19 +104,24 @@ int runCommand(const RunArgs& a) {
 
   EpisodeOptions opt;
   opt.detector = a.detector;
-  opt.seed = a.seed;
+  opt.seed = seed;
   opt.out_dir = a.out;
   opt.force = true;  // checked (and cleaned when --force) above
   opt.progress = !a.quiet && isatty(fileno(stderr));
   opt.interrupt = &g_interrupted;
+  opt.stop_signal = &g_signal;
 
   g_interrupted.store(false);
+  g_signal.store(0);
   struct sigaction sa {};
-  sa.sa_handler = onSigint;
+  sa.sa_handler = onStopSignal;
   sigemptyset(&sa.sa_mask);
   struct sigaction old_int {}, old_term {};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG, reported as a
+  // write error naming the file, instead of SIGXFSZ killing the run without a summary.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   EpisodeSummary s;
   try {
@@ -97,7 +146,8 @@ int runCommand(const RunArgs& a) {
     std::cerr << "explore: error: " << s.reason << "\n";
     return 1;
   }
-  if (s.status == "interrupted") return 130;
+  if (s.status == "interrupted") return 130;  // 128 + SIGINT, as a shell reports it
+  if (s.status == "terminated") return 143;   // 128 + SIGTERM
   return 0;
 }
 
@@ -111,17 +161,15 @@ void addRun(CLI::App& app, int& rc) {
   cmd->add_option("--detector", args->detector, "Frontier detector")
       ->required()
       ->check(CLI::IsMember({"ada", "dsvp"}));
-  cmd->add_option("--seed", args->seed, "Run seed (the run is a pure function of world, config, seed)")
+  cmd->add_option("--seed", args->seed, "Run seed, 0..2^64-1 (the run is a pure function of world, config, seed)")
       ->capture_default_str();
-  cmd->add_option("--duration", args->duration, "Sim time limit in seconds (default: episode.duration_s)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--duration", args->duration, "Sim time limit in seconds (default: episode.duration_s)");
   cmd->add_option("--out", args->out, "Run directory (must be empty or new unless --force)")->required();
   cmd->add_option("--config", args->configs, "Extra YAML config file, applied in order (repeatable)");
   cmd->add_option("--set", args->sets, "Override one setting: section.key=value (repeatable)");
   cmd->add_flag("--force", args->force, "Overwrite the run files in an existing non-empty --out");
   cmd->add_option("--snapshot-every", args->snapshot_every,
-                  "Snapshot period in sim seconds, 0 = off (default: episode.snapshot_every_s)")
-      ->check(CLI::NonNegativeNumber);
+                  "Snapshot period in sim seconds, 0 = off (default: episode.snapshot_every_s)");
   cmd->add_flag("--quiet", args->quiet, "No progress line and no closing line");
   cmd->callback([args, &rc] { rc = runCommand(*args); });
 }
