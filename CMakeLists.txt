@@ -13,14 +13,28 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(EXPLORE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(EXPLORE_BUILD_TESTS "Build GoogleTest unit tests and CTest smoke runs" ON)
 option(EXPLORE_BUILD_BENCH "Build Google Benchmark targets" ON)
+option(EXPLORE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies EXPLORE_SANITIZE)" OFF)
+if(EXPLORE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EXPLORE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  set(EXPLORE_SANITIZE ON)
+endif()
 
 # Warnings and sanitizers go on an interface target that every module links,
 # never into global flags.
 add_library(explore_options INTERFACE)
 target_compile_options(explore_options INTERFACE -Wall -Wextra)
 if(EXPLORE_SANITIZE)
-  target_compile_options(explore_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(explore_options INTERFACE -fsanitize=address,undefined)
+  # float-cast-overflow is not part of gcc's `undefined` (it is of clang's): issue 17's
+  # tessellation and ground-truth defects were float-to-integer overflows.
+  target_compile_options(explore_options INTERFACE -fsanitize=address,undefined,float-cast-overflow
+    -fno-omit-frame-pointer)
+  target_link_options(explore_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(EXPLORE_FUZZ)
+  # Coverage instrumentation for every module; the fuzz targets link libFuzzer's main.
+  target_compile_options(explore_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(explore_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -29,3 +29,6 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/smoke/CMakeLists.txt)
   add_subdirectory(smoke)
 endif()
+
+# Fuzz targets and the replay of their seed corpus and reproducers.
+add_subdirectory(fuzz)

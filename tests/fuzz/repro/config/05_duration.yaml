@@ -1,0 +1,2 @@
+episode:
+  duration_s: 5e16

@@ -1,0 +1,3 @@
+lidar:
+  channels: 100000
+  azimuth_samples: 100000

@@ -1,0 +1,3 @@
+render:
+  width: 100000
+  height: 100000

@@ -1,0 +1,2 @@
+map:
+  resolution: 1e-6

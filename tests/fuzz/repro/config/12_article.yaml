@@ -1,0 +1,2 @@
+lidar:
+  channels: x

@@ -1,0 +1,3 @@
+map:
+  resolution: 0.3
+  resolution: 0.4

@@ -1,0 +1,2 @@
+lidar:
+  vertical_angles_deg: [1000, -1000]

@@ -1,0 +1,6 @@
+name: x
+bounds: {min: [-10,-10,-1], max: [10,10,4]}
+start: {x: 0, y: 0}
+items:
+  - {type: box, size: [20, 20, 0.2], position: [0, 0, -0.2]}
+  - {type: cylinder, radius: 1, height: 1e7, position: [5, 5, 0]}
