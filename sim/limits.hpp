@@ -19,32 +19,33 @@ struct Limits {
   // m, |x|, |y|, |z| of any bound or vertex: float vertices keep 8 mm steps (the
   // LiDAR's noise) up to 1.3e5 m.
   double max_abs_coordinate_m = 1.0e5;
-  // One item. The forest's heightfield is the largest shipped item (0.1 M triangles).
-  long max_item_triangles = 4000000;
-  // All items. The review measured 4.4 GB and 37 s for a 4 M-triangle world whose
-  // grids spanned 2e4 m; within max_world_extent_m a run holds about 0.5 KB per
-  // triangle (mesh, Embree, Bullet), so 8 M is about 4 GB.
-  long max_total_triangles = 8000000;
+  // Triangles of one item and of the whole world. Measured here: a world of one
+  // 3.9 M-triangle heightfield takes 23 s and 0.48 GB to load (world-info), and a 5 s
+  // run of it 66 s and 2.65 GB, about 0.7 KB per triangle (mesh, Embree, Bullet,
+  // ground truth). The shipped worlds have 5.7 k (corridor) to 111 k (forest).
+  long max_item_triangles = 2000000;
+  long max_total_triangles = 4000000;
   // bytes of one mesh file, checked before Assimp reads it (Assimp holds several
   // times the file in memory; the shipped fixtures are a few KB).
   std::int64_t max_mesh_file_bytes = std::int64_t(256) << 20;
   // 2 m x-y bins of the loader's vertical index over the mesh: 24 B each when empty,
   // so 4 M bins are 96 MB (a 2000 x 2000 m world needs 1 M).
   long max_index_cells = 4000000;
-  // (triangle, 0.5 m voxel) pairs the ground-truth volume tests: about 40 ns each here,
-  // so 2e8 is under 10 s (the forest needs 4 M).
-  long max_ground_truth_cells = 200000000;
+  // (triangle, 0.5 m voxel) pairs the ground-truth volume tests. The 3.9 M-triangle
+  // world above needs 3.8e7 and its whole load took 23 s (at most 0.6 us a test), so
+  // 1e8 is at most about a minute; the forest needs 1.1e6.
+  long max_ground_truth_cells = 100000000;
   // 0.5 m voxels of the explored-volume bitset over the mesh's box: one bit each, two
   // bitsets per run, so 2^32 cells are 1 GB.
   long max_explored_cells = 4294967296L;
 
   // Run settings.
   // rays of one LiDAR scan (channels x azimuth_samples): VLP-16 at 350 azimuths is
-  // 5,600, a 128-channel sensor at 2048 is 262,144. A ray's record is 48 B.
+  // 5,600, a 128-channel sensor at 2048 is 262,144; 1 M leaves room above both.
   long max_rays_per_scan = 1000000;
   // OctoMap cells one scan's rays traverse at most (rays x map.max_range / resolution):
-  // the default config needs 0.3 M; map insertion measured here at 2.5-4 ms per scan
-  // for that, so 3e7 is about a third of a second per scan.
+  // the default config needs 0.28 M and its map insertion was measured here at
+  // 2.5-4 ms per scan, so 3e7 is about a third of a second per scan (5 per sim second).
   long max_ray_cells_per_scan = 30000000;
   // px per side of a snapshot (an 8192^2 RGBA buffer is 256 MB).
   int max_render_px = 8192;
