@@ -349,9 +349,9 @@ void validateConfig(const Config& c, const std::string& origin) {
     }
   };
   auto angle = [&](const char* key, double v) {
-    if (!(v >= -90 && v <= 90)) {
+    if (!(v > -90 && v < 90)) {
       std::ostringstream s;
-      s << origin << ": key '" << key << "': must be within [-90, 90] degrees, got " << v;
+      s << origin << ": key '" << key << "': must be within (-90, 90) degrees, got " << v;
       throw ConfigError(s.str());
     }
   };

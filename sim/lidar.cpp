@@ -236,6 +236,11 @@ Lidar::Lidar(const RayScene& scene, const LidarParams& params, std::uint64_t see
       throw std::invalid_argument("lidar: vertical angle " + std::to_string(a) + " deg not in (-90, 90)");
   channels_ = static_cast<int>(vert.size());
   const int na = params_.azimuth_samples;
+  // In 64 bits: the int product overflows long before memory runs out (the run's own
+  // limit is limits.max_rays_per_scan, checked with the config).
+  if (std::int64_t(channels_) * na > std::int64_t(1) << 30)
+    throw std::invalid_argument("lidar: " + std::to_string(channels_) + " channels x " + std::to_string(na) +
+                                " azimuth samples is more than 2^30 rays per scan");
   const int n = channels_ * na;
   dirs_.resize(n);
   for (int a = 0; a < na; ++a) {

@@ -22,15 +22,17 @@ void ExploredVolume::addScan(const Scan& scan) {
 
 ExploredVolume::ExploredVolume(double voxel, const Eigen::AlignedBox3d& box) : voxel_(voxel) {
   if (box.isEmpty() || !(voxel > 0)) return;
+  // Sized in double first: a huge box must not overflow the integer indices.
+  double cells_d = 1;
+  for (int a = 0; a < 3; ++a)
+    cells_d *= std::floor(box.max()[a] / voxel) - std::floor(box.min()[a] / voxel) + 1;
+  const double reach = std::max(box.min().cwiseAbs().maxCoeff(), box.max().cwiseAbs().maxCoeff()) / voxel;
+  if (!(cells_d <= double(std::int64_t(1) << 32)) || !(reach < 1e15)) return;  // beyond 512 MB of bits: hash set only
   std::int64_t cells = 1;
   for (int a = 0; a < 3; ++a) {
     lo_[a] = std::int64_t(std::floor(box.min()[a] / voxel));
     n_[a] = std::int64_t(std::floor(box.max()[a] / voxel)) - lo_[a] + 1;
     cells *= n_[a];
-  }
-  if (cells > (std::int64_t(1) << 32)) {  // beyond 512 MB of bits: hash set only
-    n_[0] = n_[1] = n_[2] = 0;
-    return;
   }
   bits_.assign(static_cast<std::size_t>((cells + 63) / 64), 0);
 }

@@ -19,16 +19,21 @@ class OsmesaRenderer final : public Renderer {
  public:
   OsmesaRenderer(const World& world, const RenderParams& params)
       : params_(params),
-        width_(params.width),
+        width_(checkedSize(params.width, params.height)),
         height_(params.height),
         buffer_(static_cast<std::size_t>(params.width) * params.height * 4) {
-    if (width_ < 16 || height_ < 16 || width_ > 8192 || height_ > 8192)
-      throw std::runtime_error("render: image size " + std::to_string(width_) + "x" +
-                               std::to_string(height_) + " is outside 16..8192 (render.width/height)");
     ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!ctx_) throw std::runtime_error("render: cannot create an OSMesa context");
     makeCurrent();
     scene_ = std::make_unique<render::GlScene>(world, params);
+  }
+
+  // Checked before the buffer is allocated (members initialise in order: width_ first).
+  static int checkedSize(int width, int height) {
+    if (width < 16 || height < 16 || width > 8192 || height > 8192)
+      throw std::runtime_error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                               " is outside 16..8192 (render.width/height)");
+    return width;
   }
 
   ~OsmesaRenderer() override {

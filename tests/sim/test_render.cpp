@@ -276,6 +276,38 @@ TEST(Render, BadInputThrowsClearErrors) {
   EXPECT_THROW(makeOsmesaRenderer(floorAndWall(), p), std::runtime_error);
 }
 
+TEST(Render, SizeIsCheckedBeforeTheBufferIsAllocated) {
+  // Issue 17: 100000 x 100000 allocated 40 GB before the 16..8192 check.
+  RenderParams p;
+  p.width = p.height = 100000;
+  try {
+    makeOsmesaRenderer(floorAndWall(), p);
+    FAIL() << "a 100000 px image was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("16..8192"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Render, PngWriteFailureIsReported) {
+  // A full device: stb's own writer ignored write and close errors.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP();
+  Image img;
+  img.width = img.height = 16;
+  img.rgb.assign(16 * 16 * 3, 0);
+  const std::string dir = outPath("full_dir");
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir + "/x.png.tmp");
+  std::filesystem::create_symlink("/dev/full", dir + "/x.png.tmp");
+  try {
+    writePng(img, dir + "/x.png");
+    FAIL() << "a PNG write to a full device passed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(dir + "/x.png.tmp");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+}
+
 TEST(Render, ExplorationColormapRunsFromBlueToYellow) {
   const Rgb lo = render::explorationColor(0.0), hi = render::explorationColor(1.0);
   EXPECT_GT(lo[2], lo[0]);  // blue-ish
