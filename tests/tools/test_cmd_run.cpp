@@ -73,8 +73,8 @@ TEST(CmdRun, NanAndOverflowingDurationsAreRefused) {
   expectRefused("--duration inf", "--duration");
   expectRefused("--duration -1", "--duration");
   expectRefused("--duration 0", "--duration");
-  expectRefused("--duration 5e16", "limits.max_duration_s");
-  expectRefused("--duration 1e300", "limits.max_duration_s");
+  expectRefused("--duration 5e16", "--duration: 5e+16 s exceeds the limit 1e+06 s ('limits.max_duration_s')");
+  expectRefused("--duration 1e300", "--duration");
   expectRefused("--duration 10 --snapshot-every nan", "--snapshot-every");
   expectRefused("--duration 10 --snapshot-every -1", "--snapshot-every");
 }

@@ -15,6 +15,7 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -58,15 +59,19 @@ std::uint64_t parseSeed(const std::string& s) {
   return v;
 }
 
-// Seconds: a finite number, > 0 (or >= 0 with allow_zero); the upper limit is
-// limits.max_duration_s, checked with the rest of the config.
-double parseSeconds(const std::string& flag, const std::string& s, bool allow_zero) {
+// Seconds: a finite number, > 0 (or >= 0 with allow_zero), at most limits.max_duration_s.
+double parseSeconds(const std::string& flag, const std::string& s, bool allow_zero, double max_s) {
   char* end = nullptr;
   errno = 0;
   const double v = s.empty() ? NAN : std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || !std::isfinite(v) || errno == ERANGE || v < 0 || (v == 0 && !allow_zero))
     throw FlagError(flag + ": expected a finite number of seconds " + (allow_zero ? ">= 0" : "> 0") + ", got '" +
                     s + "'");
+  if (v > max_s) {
+    std::ostringstream m;
+    m << flag << ": " << v << " s exceeds the limit " << max_s << " s ('limits.max_duration_s')";
+    throw FlagError(m.str());
+  }
   return v;
 }
 
@@ -82,17 +87,20 @@ int runCommand(const RunArgs& a) {
   std::uint64_t seed = 0;
   try {
     seed = parseSeed(a.seed);
-    std::vector<std::string> sets = a.sets;
-    // The flags are settings too: appended last so that config.yaml shows them.
-    if (!a.duration.empty()) sets.push_back("episode.duration_s=" + number(parseSeconds("--duration", a.duration, false)));
-    if (!a.snapshot_every.empty())
-      sets.push_back("episode.snapshot_every_s=" + number(parseSeconds("--snapshot-every", a.snapshot_every, true)));
     // The world's limits come from the user's files and --set alone (the layered config
     // needs the world's name); the full config is checked against the world before
     // anything is written.
     Config user;
     for (const auto& f : a.configs) applyConfigFile(user, f);
-    for (const auto& set : sets) applyConfigSet(user, set);
+    for (const auto& set : a.sets) applyConfigSet(user, set);
+    const double max_s = user.limits.max_duration_s;
+    std::vector<std::string> sets = a.sets;
+    // The flags are settings too: appended last so that config.yaml shows them.
+    if (!a.duration.empty())
+      sets.push_back("episode.duration_s=" + number(parseSeconds("--duration", a.duration, false, max_s)));
+    if (!a.snapshot_every.empty())
+      sets.push_back("episode.snapshot_every_s=" +
+                     number(parseSeconds("--snapshot-every", a.snapshot_every, true, max_s)));
     world = loadWorld(a.world, user.limits);
     config = loadRunConfig(world.name, a.detector, a.configs, sets);
     validateConfigForWorld(config, world, a.configs.empty() ? "config" : a.configs.back());
