@@ -34,3 +34,6 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/slurm/CMakeLists.txt)
   add_subdirectory(slurm)
 endif()
+
+# Fuzz targets and the replay of their seed corpus and reproducers.
+add_subdirectory(fuzz)
