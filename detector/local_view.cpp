@@ -226,16 +226,22 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   // Under the robot: it stands there, whatever the voxels say. (In a doorway, stray hits
   // of the jamb made a step next to the floor cells the robot stood on: no edge left its
   // node, no tree grew, and the run ended "complete" at 133 s.)
+  // The cells are those under its turning circle or its body (whichever way it heads).
   if (standing) {
     int ix, iy;
+    const double hl = 0.5 * P.body_length + P.body_margin, hw = 0.5 * P.body_width + P.body_margin;
+    const double R = std::max(P.footprint_radius, std::hypot(hl, hw));
+    const int rr = int(std::ceil(R / cell_));
     if (index(standing->x(), standing->y(), ix, iy))
-      for (const auto& [dx, dy] : footprint_) {
-        const int x = ix + dx, y = iy + dy;
-        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-        SurfaceCell& c = cells_[std::size_t(y) * nx_ + x];
-        // Its own level only: not a stray "surface" a metre up beside it.
-        if (c.known && !c.obstacle && std::abs(c.z - ref_z) <= P.max_step + cell_) c.traversable = true;
-      }
+      for (int dy = -rr; dy <= rr; ++dy)
+        for (int dx = -rr; dx <= rr; ++dx) {
+          if (std::hypot(dx * cell_, dy * cell_) > R + 1e-9) continue;
+          const int x = ix + dx, y = iy + dy;
+          if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+          SurfaceCell& c = cells_[std::size_t(y) * nx_ + x];
+          // Its own level only: not a stray "surface" a metre up beside it.
+          if (c.known && !c.obstacle && std::abs(c.z - ref_z) <= P.max_step + cell_) c.traversable = true;
+        }
   }
 
   // The footprint surface per cell, computed on first use: nodeAt and edgeTraversable
@@ -331,16 +337,41 @@ std::optional<double> LocalView::computeFootprintSurface(int ix, int iy) const {
   return sum / n;
 }
 
+bool LocalView::bodyValid(const Eigen::Vector2d& q, const Eigen::Vector2d& u) const {
+  const double hl = 0.5 * params_.body_length + params_.body_margin;
+  const double hw = 0.5 * params_.body_width + params_.body_margin;
+  const Eigen::Vector2d v(-u.y(), u.x());
+  const double ex = std::abs(u.x()) * hl + std::abs(v.x()) * hw;
+  const double ey = std::abs(u.y()) * hl + std::abs(v.y()) * hw;
+  const long x0 = floorToLong(inv_cell_ * (q.x() - ex)) - kx0_, x1 = floorToLong(inv_cell_ * (q.x() + ex)) - kx0_;
+  const long y0 = floorToLong(inv_cell_ * (q.y() - ey)) - ky0_, y1 = floorToLong(inv_cell_ * (q.y() + ey)) - ky0_;
+  if (x0 < 0 || y0 < 0 || x1 >= nx_ || y1 >= ny_) return false;
+  // A cell counts when its centre is inside: an occupied voxel holds its surface
+  // anywhere within it, so its centre is the unbiased estimate of where the surface is.
+  int good = 0;
+  for (long iy = y0; iy <= y1; ++iy)
+    for (long ix = x0; ix <= x1; ++ix) {
+      const Eigen::Vector2d d = cellCentre(int(ix), int(iy)) - q;
+      if (!(std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw)) continue;
+      const SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
+      if (c.obstacle || (c.known && !c.traversable)) return false;
+      good += c.known;
+    }
+  return good > 0;
+}
+
 bool LocalView::edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const Eigen::Vector2d a2 = a.head<2>(), b2 = b.head<2>();
   const double len = (b2 - a2).norm();
   const int n = std::max(1, int(std::ceil(len / cell_)));
   const double step = stepLimit();
+  const bool turn = len < 1e-9;  // no direction: the turning circle
+  const Eigen::Vector2d u = turn ? Eigen::Vector2d(1, 0) : Eigen::Vector2d((b2 - a2) / len);
   std::optional<double> prev, first, last;
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector2d q = a2 + (b2 - a2) * (double(i) / n);
-    int ix, iy;  // one lookup for both checks (nodeValid and footprintSurface of q)
-    if (!index(q.x(), q.y(), ix, iy) || !nodeValidAt(ix, iy)) return false;
+    int ix, iy;  // one lookup for both checks (validity and footprintSurface of q)
+    if (!index(q.x(), q.y(), ix, iy) || !(turn ? nodeValidAt(ix, iy) : bodyValid(q, u))) return false;
     const std::optional<double> z = footprintSurfaceAt(ix, iy);
     if (z && prev && std::abs(*z - *prev) > step) return false;
     if (z) {
@@ -348,6 +379,11 @@ bool LocalView::edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d&
       if (!first) first = z;
       last = z;
     }
+  }
+  if (!turn && fine_) {  // the body swept along the edge
+    const double hl = 0.5 * params_.body_length + params_.body_margin;
+    const double hw = 0.5 * params_.body_width + params_.body_margin;
+    if (fine_(0.5 * (a2 + b2), u, 0.5 * len + hl, hw)) return false;
   }
   if (len > 0 && first && last) {
     const double tan_max = std::tan(params_.max_slope_deg * kPi / 180.0);

@@ -6,6 +6,7 @@
 #include "detector/types.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -15,7 +16,13 @@ namespace explore {
 // Defaults: CMU vehicle (footprint 0.6 x 0.6 m, sensor 0.75 m) and DSVP terrain checks.
 struct TerrainParams {
   double sensor_height = 0.75;      // m; CMU vehicle: node z = surface + 0.75
-  double footprint_radius = 0.35;   // m; half of the 0.6 m footprint plus margin
+  double footprint_radius = 0.35;   // m; turning circle: checked where the robot may turn in place
+                                    // (nodeValid, zero-length edges); half of the 0.6 m footprint plus margin
+  // The body, checked along edges oriented with them (CMU vehicle 0.6 x 0.6 m).
+  double body_length = 0.6;         // m
+  double body_width = 0.6;          // m
+  double body_margin = 0.075;       // m per side: the body fits an 0.8 m gap with 0.1 m a side (the
+                                    // safety layer's clearance) and not an 0.7 m one (5 cm a side)
   double obstacle_height = 0.2;     // m above the surface that counts as an obstacle (step)
   double vehicle_height = 1.0;      // m of overhead clearance the vehicle needs
   double max_slope_deg = 20.0;      // deg; worlds have <= 15 deg slopes, plus margin
@@ -30,6 +37,9 @@ struct TerrainParams {
   void visit(V& v) {
     v("sensor_height", sensor_height);
     v("footprint_radius", footprint_radius);
+    v("body_length", body_length);
+    v("body_width", body_width);
+    v("body_margin", body_margin);
     v("obstacle_height", obstacle_height);
     v("vehicle_height", vehicle_height);
     v("max_slope_deg", max_slope_deg);
@@ -52,9 +62,19 @@ struct SurfaceCell {
   bool inferred = false;     // surface is free space above an unknown voxel (not a hit)
 };
 
+// Obstacles finer than the view's cells (in a run: the safety layer's 0.1 m grid of raw
+// LiDAR hits): true when one lies in the rectangle centred at c, unit axis u, half extents
+// hl along u and hw across.
+using FineObstacles =
+    std::function<bool(const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw)>;
+
 class LocalView {
  public:
   LocalView(const TerrainParams& params = {}) : params_(params) {}
+
+  // Edges are also checked against these (the body swept along the edge): at 0.3 m
+  // voxels the view alone cannot tell an 0.8 m doorway from a 0.5 m one.
+  void setFineObstacles(FineObstacles f) { fine_ = std::move(f); }
 
   // Rebuild over `area` (x,y) around the reference height ref_z (the robot's ground contact).
   // `standing`: where the robot stands, if it does: the known cells under its footprint
@@ -69,9 +89,14 @@ class LocalView {
   // Surface height at x,y (ground level), or nullopt where unknown / outside.
   std::optional<double> surfaceHeight(double x, double y) const;
   const SurfaceCell* cell(double x, double y) const;
-  // A node is valid where its footprint is traversable. p is (x, y, any z).
+  // A node is valid where its footprint (the turning circle) is traversable. p is (x, y, any z).
   bool nodeValid(const Eigen::Vector3d& p) const;
-  // An edge is traversable when every footprint along it is valid, and slope/step limits hold.
+  // The body (length x width plus margin) centred at q, heading along unit vector u, is on
+  // traversable cells: none it covers (cell centre inside) is an obstacle or known untraversable,
+  // and at least one is known traversable.
+  bool bodyValid(const Eigen::Vector2d& q, const Eigen::Vector2d& u) const;
+  // An edge is traversable when the body oriented along it is valid at every step, and
+  // slope/step limits hold. A zero-length edge (a, a) checks the turning circle: nodeValid(a).
   bool edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   // Node position for x,y: surface + sensor height, or nullopt.
   std::optional<Eigen::Vector3d> nodeAt(double x, double y) const;
@@ -87,6 +112,7 @@ class LocalView {
 
  private:
   TerrainParams params_;
+  FineObstacles fine_;
   Rect area_;
   double cell_ = 0.3;
   double inv_cell_ = 1.0 / 0.3;

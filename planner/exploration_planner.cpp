@@ -54,7 +54,15 @@ struct ExplorationPlanner::Impl {
   double idle_since = 0.0;
   long abandoned = 0;
   PlannerStatus status = PlannerStatus::Exploring;
+  std::string reason;
+  FrontierCounts counts;
   PlannerStats stats;
+  // Progress of the robot itself (honest end): where it last moved progress_distance
+  // away from, and when; whether it ever left its start; whether it ever had a
+  // reachable frontier.
+  Eigen::Vector3d anchor = Eigen::Vector3d::Constant(kInf), start_pos = Eigen::Vector3d::Constant(kInf);
+  double anchor_t = 0.0;
+  bool moved = false, ever_reachable = false;
 
   Impl(const PlannerParams& p, const FollowerParams& f) : pp(p), fp(f), graph(std::max(p.connect_radius, 0.5)), follower(f) {}
 
@@ -208,6 +216,28 @@ struct ExplorationPlanner::Impl {
           blocked = true;
         }
       }
+      // Where the path turns by more than the follower's turn_in_place_deg the robot
+      // turns on the spot: that node needs the turning circle (a zero-length check),
+      // not only the body along the edges; else the edge out of the turn goes.
+      along = 0.0;
+      const double cos_turn = std::cos(fp.turn_in_place_deg * kPi / 180.0);
+      for (size_t k = 1; k + 1 < s.nodes.size() && along < pp.revalidate_distance; ++k) {
+        const Eigen::Vector3d& a = graph.position(s.nodes[k - 1]);
+        const Eigen::Vector3d& b = graph.position(s.nodes[k]);
+        const Eigen::Vector3d& c = graph.position(s.nodes[k + 1]);
+        along += (b - a).norm();
+        const Eigen::Vector2d in = (b - a).head<2>(), out = (c - b).head<2>();
+        if (in.norm() < 1e-6 || out.norm() < 1e-6 || in.normalized().dot(out.normalized()) >= cos_turn) continue;
+        if (!inRect(area, b) || (b - rp).head<2>().norm() <= protect) continue;
+        ++stats.edge_checks;
+        if (!check(b, b)) {
+          graph.removeEdge(s.nodes[k], s.nodes[k + 1]);
+          removed.emplace_back(s.nodes[k], s.nodes[k + 1]);
+          ++stats.edges_removed;
+          blocked = true;
+          break;
+        }
+      }
       if (!blocked) return s;
     }
     return astar(graph, st, goal);
@@ -218,6 +248,10 @@ struct ExplorationPlanner::Impl {
     sensor_height = sensor_h;
     stats = PlannerStats{};
     const Eigen::Vector3d rp = robotPoint(robot);
+    if (!std::isfinite(anchor.x())) anchor = start_pos = rp, anchor_t = time_s;
+    if ((rp - anchor).head<2>().norm() >= pp.progress_distance) anchor = rp, anchor_t = time_s;
+    if ((rp - start_pos).head<2>().norm() >= pp.progress_distance) moved = true;
+    if (!ever_reachable) anchor_t = time_s;  // the clock runs from the first goal or reachable frontier
 
     // 1. Roadmap.
     RoadmapMergeParams mp;
@@ -377,16 +411,61 @@ struct ExplorationPlanner::Impl {
       if (!planned_out) break;
     }
 
-    // 5. Termination: no open frontier anywhere for complete_time (the first
-    // scans of a run give no tree yet: one hit does not make a voxel occupied),
-    // or open ones that are all unreachable for stuck_time.
-    if (has_goal || graph.empty()) {
+    // 5. Termination (honest end). Complete: no frontier left that the roadmap
+    // reaches from the robot, for complete_time (the first scans of a run give no
+    // tree yet: one hit does not make a voxel occupied), or stuck_time when
+    // unreachable ones are left (blocked edges are restored once per stuck_time).
+    // Stuck: frontiers reachable but no progress_distance of motion for
+    // no_progress_time (their goals abandoned, skipped, or the robot held). A robot
+    // that never moved is complete only if it never had a reachable frontier.
+    const bool no_progress = time_s - anchor_t >= pp.no_progress_time;
+    if (graph.empty() || (has_goal && !no_progress)) {
       idle_timing = false;
       status = PlannerStatus::Exploring;
-    } else {
-      if (!idle_timing) idle_timing = true, idle_since = time_s;
-      const double wait = remaining == 0 ? pp.complete_time : pp.stuck_time;
-      status = time_s - idle_since >= wait ? PlannerStatus::Complete : PlannerStatus::Exploring;
+      reason.clear();
+      if (has_goal) ever_reachable = true;
+      return;
+    }
+    count(rp, check, area);
+    ever_reachable |= counts.reachable > 0;
+    if (!idle_timing) idle_timing = true, idle_since = time_s;
+    status = PlannerStatus::Exploring;
+    reason.clear();
+    const std::string left = std::to_string(counts.left) + " frontier node(s) left, " +
+                             std::to_string(counts.reachable) + " reachable, " + std::to_string(counts.abandoned) +
+                             " beside abandoned goals; " + std::to_string(abandoned) + " goal(s) abandoned";
+    if (counts.reachable > 0) {
+      if (no_progress) {
+        status = PlannerStatus::Stuck;
+        reason = "no progress for " + std::to_string(long(std::lround(time_s - anchor_t))) + " s: " + left;
+      }
+    } else if (!moved && ever_reachable) {
+      if (no_progress) {  // its frontiers went without it moving: not a finished exploration
+        status = PlannerStatus::Stuck;
+        reason = "never moved from the start; no reachable frontier left: " + left;
+      }
+    } else if (time_s - idle_since >= (counts.left == 0 ? pp.complete_time : pp.stuck_time)) {
+      status = PlannerStatus::Complete;
+      if (!ever_reachable)
+        reason = "nothing to explore from the start: no reachable frontier was ever found (" + left + ")";
+      else if (counts.left == 0)
+        reason = "no frontier left";
+      else
+        reason = "no reachable frontier left: " + left;
+    }
+  }
+
+  // Frontier counts of the roadmap now: left (not visited), reachable from the
+  // robot (full Dijkstra from its start nodes), beside abandoned goals.
+  void count(const Eigen::Vector3d& rp, const EdgeCheck& check, const Rect& area) {
+    counts = FrontierCounts{};
+    const std::vector<PathStart> st = starts(rp, check, area);
+    const ShortestPaths sp = st.empty() ? ShortestPaths{} : dijkstra(graph, st);
+    for (int n : frontiers) {
+      if (visited[static_cast<size_t>(n)]) continue;
+      ++counts.left;
+      counts.reachable += static_cast<size_t>(n) < sp.dist.size() && sp.dist[static_cast<size_t>(n)] < kInf;
+      counts.abandoned += blacklisted(graph.position(n));
     }
   }
 
@@ -520,6 +599,14 @@ VelocityCommand ExplorationPlanner::command(const Pose& robot, double time_s, do
 }
 
 PlannerStatus ExplorationPlanner::status() const { return impl_->status; }
+const std::string& ExplorationPlanner::statusReason() const { return impl_->reason; }
+const FrontierCounts& ExplorationPlanner::frontierCounts() const { return impl_->counts; }
+std::vector<Eigen::Vector3d> ExplorationPlanner::frontiersLeft() const {
+  std::vector<Eigen::Vector3d> out;
+  for (int n : impl_->frontiers)
+    if (!impl_->visited[static_cast<size_t>(n)]) out.push_back(impl_->graph.position(n));
+  return out;
+}
 const std::vector<Eigen::Vector3d>& ExplorationPlanner::path() const { return impl_->path; }
 bool ExplorationPlanner::hasGoal() const { return impl_->has_goal; }
 Eigen::Vector3d ExplorationPlanner::goal() const { return impl_->goal_pos; }

@@ -16,7 +16,15 @@ namespace explore {
 
 enum class PlannerStatus {
   Exploring,  // a goal is being pursued or will be chosen at the next window
-  Complete,   // no frontier remains anywhere on the roadmap
+  Complete,   // no frontier remains anywhere the roadmap reaches from the robot
+  Stuck,      // frontiers remain, but the robot made no progress for no_progress_time
+};
+
+// Frontiers at a termination check (or at the end of a run).
+struct FrontierCounts {
+  long left = 0;         // remembered frontier nodes not yet visited (blacklisted ones included)
+  long reachable = 0;    // of these, reachable on the roadmap from the robot
+  long abandoned = 0;    // of these, near an abandoned (blacklisted) goal
 };
 
 // What the latest update() did (for logs and tests).
@@ -53,6 +61,12 @@ class ExplorationPlanner {
   VelocityCommand command(const Pose& robot, double time_s, double dt);
 
   PlannerStatus status() const;
+  // Why the status is Complete or Stuck, one line (empty while exploring).
+  const std::string& statusReason() const;
+  // Frontier nodes left (gain > 0, not visited), in node order, and their counts
+  // as of the latest update().
+  std::vector<Eigen::Vector3d> frontiersLeft() const;
+  const FrontierCounts& frontierCounts() const;
   const std::vector<Eigen::Vector3d>& path() const;  // current path, robot to goal
   bool hasGoal() const;
   Eigen::Vector3d goal() const;

@@ -60,4 +60,20 @@ void ObstacleGrid::obstaclesNear(const Eigen::Vector2d& p, double radius, std::v
         out.push_back(origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell));
 }
 
+bool ObstacleGrid::anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) const {
+  const Eigen::Vector2d v(-u.y(), u.x());
+  const double ex = std::abs(u.x()) * hl + std::abs(v.x()) * hw, ey = std::abs(u.y()) * hl + std::abs(v.y()) * hw;
+  const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - ex - origin_.x()) / p_.cell)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((c.y() - ey - origin_.y()) / p_.cell)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((c.x() + ex - origin_.x()) / p_.cell)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((c.y() + ey - origin_.y()) / p_.cell)));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (!isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix])) continue;
+      const Eigen::Vector2d d = origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell) - c;
+      if (std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw) return true;
+    }
+  return false;
+}
+
 }  // namespace explore

@@ -48,6 +48,10 @@ class ObstacleGrid {
   bool obstacle(double x, double y) const;
   // Centres of the obstacle cells within the square of half-size `radius` around p.
   void obstaclesNear(const Eigen::Vector2d& p, double radius, std::vector<Eigen::Vector2d>& out) const;
+  // Whether an obstacle cell's centre lies in the rectangle centred at c with unit axis u
+  // and half extents hl (along u) and hw (across): the planner's body check (LocalView's
+  // FineObstacles).
+  bool anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) const;
   double cellSize() const { return p_.cell; }
 
  private:

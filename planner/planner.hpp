@@ -23,6 +23,10 @@ struct PlannerParams {
   double recovery_speed = 0.3;     // m/s while reversing
   int wedge_abandon = 2;           // wedges on the way to one goal before it is abandoned (0: never)
   double complete_time = 5.0;      // s of sim time with no frontier anywhere before the run is complete
+  // Honest end (our choice): frontiers left but the robot has not moved progress_distance
+  // for no_progress_time: the run is stuck. Three goal abandonments (stuck_time each) fit in it.
+  double no_progress_time = 60.0;  // s
+  double progress_distance = 1.0;  // m the robot must move (from where it last did) to count as progress
   double switch_ratio = 1.5;       // hysteresis: a new goal must beat the current one's utility by this factor
   int max_connections = 6;         // roadmap neighbours checked per new node (bounds update() cost)
   double revalidate_distance = 6.0;  // m of the planned path re-checked against the current view
@@ -42,6 +46,8 @@ struct PlannerParams {
     v("recovery_speed", recovery_speed);
     v("wedge_abandon", wedge_abandon);
     v("complete_time", complete_time);
+    v("no_progress_time", no_progress_time);
+    v("progress_distance", progress_distance);
     v("switch_ratio", switch_ratio);
     v("max_connections", max_connections);
     v("revalidate_distance", revalidate_distance);

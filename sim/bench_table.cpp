@@ -184,7 +184,7 @@ bool runComplete(const std::string& run_dir) {
   if (!std::filesystem::exists(path)) return false;
   try {
     const std::string status = readSummaryJson(path).str("status");
-    return status == "timeout" || status == "complete";
+    return status == "timeout" || status == "complete" || status == "stuck";  // stuck: ended by the planner
   } catch (const BenchError&) {
     return false;  // a half-written summary: the run is redone
   }

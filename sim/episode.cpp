@@ -213,6 +213,14 @@ std::string summaryToJson(const EpisodeSummary& s) {
   for (size_t i = 0; i < s.collision_times_s.size(); ++i) o << (i ? ", " : "") << num(s.collision_times_s[i], 3);
   o << "],\n";
   o << "  \"goals_abandoned\": " << s.goals_abandoned << ",\n";
+  const auto points = [&](const char* key, const std::vector<Eigen::Vector3d>& v) {  // [[x, y, z], ...]
+    o << "  \"" << key << "\": " << v.size() << ",\n  \"" << key << "_xyz\": [";
+    for (size_t i = 0; i < v.size(); ++i)
+      o << (i ? ", " : "") << "[" << num(v[i].x(), 2) << ", " << num(v[i].y(), 2) << ", " << num(v[i].z(), 2) << "]";
+    o << "],\n";
+  };
+  points("frontiers_left", s.frontiers_left);
+  points("abandoned_goals", s.abandoned_goals);
   o << "  \"safety_vetoes\": " << s.safety_vetoes << ",\n";
   o << "  \"status\": " << jsonString(s.status) << ",\n";
   o << "  \"reason\": " << jsonString(s.reason) << ",\n";
@@ -408,9 +416,9 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
           st.detector += rec->detector_ms / 1000.0;
           st.planner += rec->planner_ms / 1000.0;
         }
-        if (autonomy.complete()) {
-          sum.status = "complete";
-          sum.reason = "no frontier left";
+        if (autonomy.complete() || autonomy.stuck()) {
+          sum.status = autonomy.complete() ? "complete" : "stuck";
+          sum.reason = autonomy.endReason().empty() ? "no frontier left" : autonomy.endReason();
           break;
         }
       }
@@ -460,6 +468,8 @@ EpisodeSummary runEpisode(const World& world, const Config& config, const Episod
   }
   sum.collisions = vehicle.collisions();
   sum.goals_abandoned = autonomy.goalsAbandoned();
+  sum.frontiers_left = autonomy.frontiersLeft();
+  sum.abandoned_goals = autonomy.abandonedGoals();
   sum.safety_vetoes = autonomy.safetyVetoes();
   st.planner += autonomy.commandSeconds();
 

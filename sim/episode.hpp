@@ -74,8 +74,10 @@ struct EpisodeSummary {
   long collisions = 0;
   std::vector<double> collision_times_s;  // sim time of each collision event (first 100)
   long goals_abandoned = 0;
+  std::vector<Eigen::Vector3d> frontiers_left;   // remembered frontier nodes not visited at the end
+  std::vector<Eigen::Vector3d> abandoned_goals;  // goals given up (blacklisted) during the run
   long safety_vetoes = 0;  // physics steps whose command the safety layer replaced
-  std::string status;  // complete | timeout | interrupted | error
+  std::string status;  // complete | stuck | timeout | interrupted | error
   std::string reason;  // why the run ended, one line
   StageTimes stages;
 };
@@ -115,6 +117,13 @@ class Autonomy {
   virtual VelocityCommand command(const Pose& robot, double time_s, double dt) = 0;
   // No frontier left anywhere: the run ends with status `complete`.
   virtual bool complete() const = 0;
+  // Frontiers left but no progress for a set time: the run ends with status `stuck`.
+  virtual bool stuck() const { return false; }
+  // Why the run ends complete or stuck, one line ("" = the loop's default reason).
+  virtual std::string endReason() const { return {}; }
+  // Remembered frontiers not yet visited, and abandoned goals (for summary.json).
+  virtual std::vector<Eigen::Vector3d> frontiersLeft() const { return {}; }
+  virtual std::vector<Eigen::Vector3d> abandonedGoals() const { return {}; }
   virtual long goalsAbandoned() const { return 0; }
   // Commands the safety layer replaced by a safer one (0 without one).
   virtual long safetyVetoes() const { return 0; }

@@ -33,7 +33,12 @@ class ExplorationAutonomy : public Autonomy {
         // The view covers every window either detector can choose: Ada's window is
         // the rectangle of the scan points within the mapping range, DSVP's is
         // +-half_extent; plus the terrain margin for edges leaving the window.
-        half_(std::max(c.rrt.mapping_range, c.dsvp.half_extent) + c.terrain.window_margin) {}
+        half_(std::max(c.rrt.mapping_range, c.dsvp.half_extent) + c.terrain.window_margin) {
+    // Edges are checked against the raw hits too (walls to 0.1 m, not the map's 0.3 m voxels).
+    view_.setFineObstacles([this](const Eigen::Vector2d& q, const Eigen::Vector2d& u, double hl, double hw) {
+      return grid_.anyInRect(q, u, hl, hw);
+    });
+  }
 
   std::optional<WindowRecord> plan(const PlanningInput& in) override {
     WindowRecord rec;
@@ -77,6 +82,10 @@ class ExplorationAutonomy : public Autonomy {
   void observe(const Scan& scan, const Pose& robot) override { grid_.insert(scan, robot.position.z()); }
 
   bool complete() const override { return planner_.status() == PlannerStatus::Complete; }
+  bool stuck() const override { return planner_.status() == PlannerStatus::Stuck; }
+  std::string endReason() const override { return planner_.statusReason(); }
+  std::vector<Eigen::Vector3d> frontiersLeft() const override { return planner_.frontiersLeft(); }
+  std::vector<Eigen::Vector3d> abandonedGoals() const override { return planner_.blacklist(); }
   long goalsAbandoned() const override { return planner_.goalsAbandoned(); }
   long safetyVetoes() const override { return safety_.stats().vetoed; }
   const WindowResult* lastWindow() const override { return has_window_ ? &window_ : nullptr; }

@@ -64,6 +64,7 @@ struct Vehicle::Impl {
   // Geometry (ground-contact frame: origin at the bottom centre, z up).
   double wheel_r = 0.1;
   double com_h = 0.275;  // centre of mass above the ground contact
+  double chassis_bottom = 0.15;  // chassis box bottom above the ground contact
 
   // Static world mesh, kept alive for Bullet.
   std::vector<float> verts;
@@ -104,11 +105,38 @@ struct Vehicle::Impl {
   double stall_time = 0.0;
 
   void classifyContacts();
+  // A steep contact of a wheel: does the world's face there rise above step_height?
+  bool faceAboveStep(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& origin,
+                     const Eigen::Vector3d& up) const;
 };
+
+bool Vehicle::Impl::faceAboveStep(const Eigen::Vector3d& pt, const Eigen::Vector3d& n, const Eigen::Vector3d& origin,
+                                  const Eigen::Vector3d& up) const {
+  if (!ground) return false;
+  // A ray in the body's tangent plane, step_height + 1 cm above its ground contact,
+  // from inside the wheel towards the face: it hits a wall or a high step, and passes
+  // over a curb whose edge the wheel rolls on.
+  Eigen::Vector3d d = -(n - n.dot(up) * up);
+  if (d.norm() < 1e-6) return true;
+  d.normalize();
+  const Eigen::Vector3d base = pt + up * (p.step_height + 0.01 - (pt - origin).dot(up));
+  const Eigen::Vector3d from = base - d * wheel_r, to = base + d * (0.5 * wheel_r);
+  btTransform tf, tt;
+  tf.setIdentity();
+  tt.setIdentity();
+  tf.setOrigin(toBt(from));
+  tt.setOrigin(toBt(to));
+  btCollisionWorld::ClosestRayResultCallback hit(toBt(from), toBt(to));
+  btCollisionWorld::rayTestSingle(tf, tt, ground.get(), mesh_shape.get(), ground->getWorldTransform(), hit);
+  return hit.hasHit();
+}
 
 void Vehicle::Impl::classifyContacts() {
   grounded = obstacle = touching = false;
   obstacle_contacts.clear();
+  const btTransform& T = body->getWorldTransform();
+  const Eigen::Vector3d up = toEigen(T.getBasis().getColumn(2));
+  const Eigen::Vector3d origin = toEigen(T.getOrigin()) - up * com_h;  // ground contact
   const int nm = dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
     const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
@@ -121,8 +149,15 @@ void Vehicle::Impl::classifyContacts() {
       // The normal on B points towards A.
       const Eigen::Vector3d n = toEigen(pt.m_normalWorldOnB) * (body_is_a ? 1.0 : -1.0);
       if (std::abs(n.z()) < p.obstacle_normal_z) {
+        const Eigen::Vector3d at = toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+        // Below the chassis only the wheels reach; a wheel on a curb's edge climbs it.
+        const bool wheel_contact = (at - origin).dot(up) < chassis_bottom - 0.01;
+        if (wheel_contact && !faceAboveStep(at, n, origin, up)) {
+          grounded = true;
+          continue;
+        }
         obstacle = true;
-        obstacle_contacts.push_back({n, toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB())});
+        obstacle_contacts.push_back({n, at});
       } else {
         grounded = true;
       }
@@ -143,6 +178,7 @@ Vehicle::Vehicle(const TriangleMesh& mesh, const Pose& start, const VehicleParam
   check(p.obstacle_normal_z > 0 && p.obstacle_normal_z < 1, "obstacle_normal_z must be in (0, 1)");
   check(p.stall_time_s > 0 && p.collision_gap_s >= 0, "stall_time_s must be > 0 and collision_gap_s >= 0");
   check(p.max_slope_deg > 0 && p.max_slope_deg < 90, "max_slope_deg must be in (0, 90)");
+  check(p.step_height >= 0, "step_height must be >= 0");
   s.dt = 1.0 / p.physics_hz;
 
   s.config = std::make_unique<btDefaultCollisionConfiguration>();
@@ -201,6 +237,7 @@ Vehicle::Vehicle(const TriangleMesh& mesh, const Pose& start, const VehicleParam
   // Chassis bottom clears the wheels' contact by half a wheel radius more than the
   // wheels themselves, so that ramp starts and crests touch only the wheels.
   const double chassis_bottom = std::min(1.5 * s.wheel_r, 0.6 * H);
+  s.chassis_bottom = chassis_bottom;
   // Centre of mass at the chassis' mid-height: walls then push through it (no
   // pitching up against a wall); still low enough to tip only beyond ~35 deg.
   s.com_h = (chassis_bottom + H) / 2;

@@ -21,6 +21,8 @@ struct VehicleParams {
   double max_slope_deg = 20.0;     // slopes the vehicle can hold on (steeper: no traction)
   // Collision counting (our choice, see Vehicle::collisions()).
   double obstacle_normal_z = 0.5;  // contact normals with |n.z| below this are obstacles (> 60 deg from vertical)
+  double step_height = 0.10;       // m; CMU environment's ground threshold: a wheel touching a steep face
+                                   // no higher than this (a curb, a step) is driving, not a collision
   double stall_time_s = 0.5;       // commanded > 0.5 m/s but < 10% of it for this long, touching: a hard stop
   double collision_gap_s = 0.25;   // s free of obstacle contact before a new collision counts
 
@@ -37,6 +39,7 @@ struct VehicleParams {
     v("physics_hz", physics_hz);
     v("max_slope_deg", max_slope_deg);
     v("obstacle_normal_z", obstacle_normal_z);
+    v("step_height", step_height);
     v("stall_time_s", stall_time_s);
     v("collision_gap_s", collision_gap_s);
   }
@@ -66,8 +69,9 @@ class Vehicle {
   double forwardSpeed() const;  // m/s along the body's heading (negative when reversing)
   // Collision events (not steps in contact): an event starts when the body touches
   // an obstacle (contact normal more than ~60 deg from vertical: walls, trunks,
-  // pillars) or stalls under command while touching something, and ends after
-  // collision_gap_s without either.
+  // pillars) with its chassis, or with a wheel where the face rises higher than
+  // step_height (a curb up to it is driven over), or stalls under command while
+  // touching something, and ends after collision_gap_s without either.
   long collisions() const;
   const VehicleParams& params() const;
 

@@ -129,6 +129,80 @@ TEST_P(DoorwayTest, EdgeThroughADoorwayIsValidThroughAWallNot) {
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, DoorwayTest, ::testing::Values(0.1, 0.25));
 
+// A wall across x in [3, 3.2] with a gap in y. The jamb voxels are centred on the
+// jamb faces (where a surface lies on average within its voxel): a gap of g between
+// faces at y0 and y0 + g, on a 0.1 m grid.
+void wallWithGap(OccupancyMap& m, double y0, double g) {
+  fill(m, {-2, -5, -0.5}, {8, 5, 0}, true);  // floor
+  fill(m, {-2, -5, 0}, {8, 5, 2.4}, false);  // air
+  fill(m, {3, -5, 0}, {3.2, y0 + 0.05, 2.4}, true);
+  fill(m, {3, y0 + g - 0.05, 0}, {3.2, 5, 2.4}, true);
+}
+
+TEST(LocalView, TheBodyPassesAnEightyCentimetreGapNotASeventyCentimetreOne) {
+  // The 0.6 m body plus 0.075 m a side is 0.75 m wide.
+  for (const double g : {0.8, 0.7}) {
+    OccupancyMap m(params(0.1));
+    wallWithGap(m, -0.35, g);
+    TerrainParams tp;
+    tp.footprint_radius = 0.5;  // the 0.6 m body's turning circle (0.42 m) plus margin
+    LocalView v(tp);
+    v.build(m, rect(-1, -4, 7, 4), 0.0);
+    const double yc = -0.35 + g / 2;  // the gap's centre line
+    EXPECT_EQ(v.edgeTraversable({1.5, yc, 0.75}, {4.7, yc, 0.75}), g > 0.75) << g;
+    // 3 cm off the centre line: still within 0.8 m (0.025 m to spare), not within 0.7.
+    EXPECT_EQ(v.edgeTraversable({1.5, yc + 0.02, 0.75}, {4.7, yc + 0.02, 0.75}), g > 0.75) << g;
+    // Nobody turns in place in the gap (the turning circle does not fit in either).
+    EXPECT_FALSE(v.nodeValid({3.1, yc, 0})) << g;
+    EXPECT_FALSE(v.edgeTraversable({3.1, yc, 0.75}, {3.1, yc, 0.75})) << g;
+    // Heading through the gap at 45 deg the body is 0.75 * sqrt(2) m wide across it: no.
+    EXPECT_FALSE(v.edgeTraversable({2.1, yc - 1.0, 0.75}, {4.1, yc + 1.0, 0.75})) << g;
+  }
+}
+
+TEST(LocalView, CorridorCornerWithTheBodyTurning) {
+  // An L-shaped corridor of width w at 0.1 m voxels: east along y in [0, w], then
+  // north along x in [4, 4 + w]; walls elsewhere up to 2.4 m.
+  for (const double w : {1.1, 0.8}) {
+    OccupancyMap m(params(0.1));
+    fill(m, {-1, -2, -0.5}, {7, 7, 0}, true);
+    fill(m, {-1, -2, 0}, {7, 7, 2.4}, true);  // solid
+    fill(m, {-1, 0, 0}, {4 + w, w, 2.4}, false);
+    fill(m, {4, 0, 0}, {4 + w, 7, 2.4}, false);
+    TerrainParams tp;
+    tp.footprint_radius = 0.5;
+    LocalView v(tp);
+    v.build(m, rect(-0.5, -1.5, 6.5, 6.5), 0.0);
+    const double c = w / 2;  // centre lines y = c and x = 4 + c
+    // Both legs are driven with the body along them.
+    EXPECT_TRUE(v.edgeTraversable({0.5, c, 0.75}, {4 + c, c, 0.75})) << w;
+    EXPECT_TRUE(v.edgeTraversable({4 + c, c, 0.75}, {4 + c, 5.5, 0.75})) << w;
+    // Cutting the corner diagonally the body hits the inner corner.
+    EXPECT_FALSE(v.edgeTraversable({2.5, c, 0.75}, {4 + c, 2.5, 0.75})) << w;
+    // Turning in place at the corner: the 0.5 m turning circle fits 1.1 m, not 0.8 m.
+    EXPECT_EQ(v.edgeTraversable({4 + c, c, 0.75}, {4 + c, c, 0.75}), w > 1.0) << w;
+  }
+}
+
+TEST(LocalView, FineObstaclesBlockEdgesTheVoxelsMiss) {
+  // Open floor at 0.3 m voxels; a post 1 m east of the path's middle is only in the
+  // fine layer: the swept body (half width 0.375 m) misses it at 0.4 m, hits it at 0.3 m.
+  OccupancyMap m(params(0.3));
+  fill(m, {-5, -5, -0.6}, {5, 5, 0}, true);
+  fill(m, {-5, -5, 0}, {5, 5, 2.4}, false);
+  LocalView v;
+  v.build(m, rect(-4, -4, 4, 4), 0.0);
+  const Eigen::Vector2d post(0.0, 0.0);
+  v.setFineObstacles([&](const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) {
+    const Eigen::Vector2d d = post - c;
+    return std::abs(d.dot(u)) < hl && std::abs(d.x() * -u.y() + d.y() * u.x()) < hw;
+  });
+  EXPECT_TRUE(v.edgeTraversable({-2, 0.4, 0.75}, {2, 0.4, 0.75}));
+  EXPECT_FALSE(v.edgeTraversable({-2, 0.3, 0.75}, {2, 0.3, 0.75}));
+  EXPECT_FALSE(v.edgeTraversable({0, -2, 0.75}, {0, -0.2, 0.75}));  // the body's front reaches it
+  EXPECT_TRUE(v.edgeTraversable({0, -2, 0.75}, {0, -0.5, 0.75}));
+}
+
 class RampTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(RampTest, FifteenDegreeRampSlopeWithinTwoDegrees) {

@@ -149,6 +149,7 @@ TEST(ExplorationPlanner, CompleteWhenNoFrontierRemains) {
   EXPECT_EQ(p.status(), PlannerStatus::Exploring);
   update(p, b.w, at(0, 0), 5.0);  // complete_time = 5 s without any frontier
   EXPECT_EQ(p.status(), PlannerStatus::Complete);
+  EXPECT_NE(p.statusReason().find("nothing to explore from the start"), std::string::npos) << p.statusReason();
   const VelocityCommand c = p.command(at(0, 0), 0.1, 0.005);
   EXPECT_EQ(c.forward, 0.0);
   EXPECT_EQ(c.yaw_rate, 0.0);
@@ -208,9 +209,18 @@ TEST(ExplorationPlanner, AStuckRobotAbandonsAndBlacklistsItsGoal) {
   // Stuck again: nothing is left to try, the run ends.
   for (int k = 0; k <= 5000 && p.hasGoal(); ++k) p.command(at(0, 0), 25.0 + k * 0.005, 0.005);
   EXPECT_EQ(p.goalsAbandoned(), 2);
+  // Every frontier is beside an abandoned goal but still reachable: not complete.
+  // The robot never moved since t = 0: stuck once no_progress_time has passed.
   update(p, b.w, at(0, 0), 50.5);
-  update(p, b.w, at(0, 0), 55.5);
-  EXPECT_EQ(p.status(), PlannerStatus::Complete);
+  update(p, b.w, at(0, 0), 59.5);
+  EXPECT_EQ(p.status(), PlannerStatus::Exploring);
+  update(p, b.w, at(0, 0), PlannerParams{}.no_progress_time);
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck);
+  EXPECT_EQ(p.frontierCounts().left, 3);
+  EXPECT_EQ(p.frontierCounts().reachable, 3);
+  EXPECT_EQ(p.frontierCounts().abandoned, 3);
+  EXPECT_NE(p.statusReason().find("no progress for 60 s"), std::string::npos) << p.statusReason();
+  EXPECT_EQ(p.frontiersLeft().size(), 3u);
 }
 
 TEST(ExplorationPlanner, AMovingRobotReachesItsGoal) {
@@ -281,6 +291,105 @@ TEST(ExplorationPlanner, SkipsUnreachableFrontiers) {
   EXPECT_EQ(q.status(), PlannerStatus::Exploring);
   update(q, c.w, at(0, 0), 20.0);
   EXPECT_EQ(q.status(), PlannerStatus::Complete);
+  EXPECT_EQ(q.frontierCounts().left, 1);
+  EXPECT_EQ(q.frontierCounts().reachable, 0);
+  EXPECT_NE(q.statusReason().find("nothing to explore from the start"), std::string::npos) << q.statusReason();
+}
+
+TEST(ExplorationPlanner, StuckWhenTheRobotMakesNoProgressWithFrontiersLeft) {
+  // A goal 10 m east that the robot never gets closer to (held against a wall).
+  WindowBuilder b;
+  b.frontier(b.chain(b.add(0, 0, -1), 10, 0), 10.0);
+  ExplorationPlanner p = makePlanner();
+  const double limit = PlannerParams{}.no_progress_time;
+  for (double t = 0.0; t < limit; t += 0.5) {
+    update(p, b.w, at(0, 0), t);
+    ASSERT_EQ(p.status(), PlannerStatus::Exploring) << "t = " << t;
+  }
+  update(p, b.w, at(0.5, 0), limit);  // 0.5 m is less than progress_distance
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck);
+  EXPECT_EQ(p.frontierCounts().reachable, 1);
+  EXPECT_NE(p.statusReason().find("no progress"), std::string::npos) << p.statusReason();
+
+  // Moving 1 m every 30 s is progress: never stuck.
+  ExplorationPlanner q = makePlanner();
+  for (double t = 0.0; t <= 3 * limit; t += 0.5) {
+    update(q, b.w, at(std::floor(t / 30.0) * 1.0, 0), t);
+    ASSERT_EQ(q.status(), PlannerStatus::Exploring) << "t = " << t;
+  }
+}
+
+TEST(ExplorationPlanner, ARobotThatNeverMovedIsNotComplete) {
+  // A frontier 3 m away at the start; later windows find nothing there any more,
+  // but the robot has not moved: not complete (its frontiers went without it).
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  b.frontier(b.chain(root, 3, 0), 10.0);
+  WindowBuilder none;
+  none.chain(none.add(0, 0, -1), 3, 0);
+  ExplorationPlanner p = makePlanner();
+  update(p, b.w, at(0, 0), 0.0);
+  ASSERT_TRUE(p.hasGoal());
+  for (double t = 0.5; t < 60.0; t += 0.5) {
+    update(p, none.w, at(0, 0), t);
+    ASSERT_EQ(p.status(), PlannerStatus::Exploring) << "t = " << t;
+  }
+  update(p, none.w, at(0, 0), 60.0);
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck);
+  EXPECT_NE(p.statusReason().find("never moved"), std::string::npos) << p.statusReason();
+  EXPECT_EQ(p.frontierCounts().left, 0);
+
+  // The same after driving 3 m: complete after complete_time, "no frontier left".
+  ExplorationPlanner q = makePlanner();
+  update(q, b.w, at(0, 0), 0.0);
+  WindowBuilder there;
+  there.chain(there.add(3, 0, -1), 0, 0);
+  update(q, there.w, at(3, 0), 10.0);
+  EXPECT_EQ(q.status(), PlannerStatus::Exploring);
+  update(q, there.w, at(3, 0), 10.0 + PlannerParams{}.complete_time);
+  EXPECT_EQ(q.status(), PlannerStatus::Complete);
+  EXPECT_EQ(q.statusReason(), "no frontier left");
+}
+
+TEST(ExplorationPlanner, UnreachableFrontiersLeftAfterMovingEndComplete) {
+  // Explored its own part (it drove 4 m); a frontier remains on a roadmap island
+  // it cannot reach: complete after stuck_time, and the reason says what is left.
+  WindowBuilder b;
+  b.frontier(b.chain(b.add(0, 0, -1), 4, 0), 10.0);
+  ExplorationPlanner p = makePlanner();
+  update(p, b.w, at(0, 0), 0.0);
+  WindowBuilder c;
+  c.chain(c.add(4, 0, -1), 0, 0);
+  c.frontier(c.chain(c.add(20, 0, -1), 22, 0), 50.0);
+  update(p, c.w, at(4, 0), 10.0);
+  EXPECT_FALSE(p.hasGoal());
+  update(p, c.w, at(4, 0), 10.0 + PlannerParams{}.stuck_time - 0.5);
+  EXPECT_EQ(p.status(), PlannerStatus::Exploring);
+  update(p, c.w, at(4, 0), 10.0 + PlannerParams{}.stuck_time);
+  EXPECT_EQ(p.status(), PlannerStatus::Complete);
+  EXPECT_NE(p.statusReason().find("no reachable frontier left: 1 frontier node(s) left, 0 reachable"),
+            std::string::npos)
+      << p.statusReason();
+}
+
+TEST(ExplorationPlanner, ATurnInPlaceNeedsTheTurningCircle) {
+  // The only route turns 90 deg at (3, 0): the follower turns on the spot there. The
+  // check accepts the body along axis-parallel edges (no corner cutting); a zero-length
+  // check (the turning circle) fails at (3, 0) when `tight`.
+  WindowBuilder b;
+  const int corner = b.chain(b.add(0, 0, -1), 3, 0);
+  b.frontier(b.chain(corner, 3, 3), 10.0);
+  for (const bool tight : {false, true}) {
+    const EdgeCheck check = [tight](const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
+      if ((a - c).norm() < 1e-9) return !(tight && (a - node(3, 0)).norm() < 1e-6);
+      return std::abs(a.x() - c.x()) < 1e-9 || std::abs(a.y() - c.y()) < 1e-9;
+    };
+    ExplorationPlanner p = makePlanner();
+    update(p, b.w, at(0, 0), 0.0, check);
+    EXPECT_EQ(p.hasGoal(), !tight) << tight;
+    // Tight: the edge out of the turn goes, then the 2 m one (3,0)-(3,2) the roadmap added.
+    EXPECT_EQ(p.stats().edges_removed, tight ? 2 : 0) << tight;
+  }
 }
 
 TEST(ExplorationPlanner, RemovesBlockedEdgesAndReplans) {

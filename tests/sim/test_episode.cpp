@@ -157,7 +157,8 @@ TEST(Episode, SummaryJsonHasTheContractKeys) {
        {"world", "detector", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "explored_volume_m3",
         "known_volume_m3", "coverage", "traveled_m", "efficiency_m3_per_s", "windows",
         "mean_attempts_per_window", "mean_successes_per_window", "mean_window_ms", "collisions",
-        "goals_abandoned", "status", "reason", "stage_wall_s"})
+        "goals_abandoned", "frontiers_left", "frontiers_left_xyz", "abandoned_goals", "abandoned_goals_xyz",
+        "status", "reason", "stage_wall_s"})
     EXPECT_NE(j.find(std::string("\"") + key + "\":"), std::string::npos) << key;
   EXPECT_NE(j.find("\"w\\\"x\""), std::string::npos);  // escaped
 }
@@ -192,6 +193,40 @@ TEST(Episode, InterruptStopsCleanlyWithCompleteFiles) {
   for (const char* f : {"metrics.csv", "trajectory.csv", "windows.csv", "summary.json", "config.yaml", "map.bt"})
     EXPECT_TRUE(fs::exists(o.out_dir + "/" + f)) << f;
   EXPECT_NE(readFile(o.out_dir + "/summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+}
+
+// Scripted driver that stands still and reports itself stuck from its second plan on,
+// with frontiers and an abandoned goal left.
+class StuckDriver : public Autonomy {
+ public:
+  std::optional<WindowRecord> plan(const PlanningInput&) override {
+    ++plans;
+    return std::nullopt;
+  }
+  VelocityCommand command(const Pose&, double, double) override { return {}; }
+  bool complete() const override { return false; }
+  bool stuck() const override { return plans >= 2; }
+  std::string endReason() const override { return "no progress for 60 s: 2 frontier node(s) left"; }
+  std::vector<Eigen::Vector3d> frontiersLeft() const override { return {{1, 2, 0.75}, {-3, 4.5, 0.75}}; }
+  std::vector<Eigen::Vector3d> abandonedGoals() const override { return {{2, 2, 0.75}}; }
+  int plans = 0;
+};
+
+TEST(Episode, AStuckAutonomyEndsTheRunStuckWithWhatIsLeft) {
+  const Config c = roomConfig(10.0);
+  StuckDriver driver;
+  EpisodeOptions o;
+  o.out_dir = tempDir("stuck");
+  const EpisodeSummary s = runEpisode(room(), c, o, driver);
+  EXPECT_EQ(s.status, "stuck");
+  EXPECT_EQ(s.reason, "no progress for 60 s: 2 frontier node(s) left");
+  EXPECT_LT(s.sim_time_s, 2 * c.episode.planning_period_s + 1e-9);  // ended at the second plan
+  ASSERT_EQ(s.frontiers_left.size(), 2u);
+  const std::string j = readFile(o.out_dir + "/summary.json");
+  EXPECT_NE(j.find("\"status\": \"stuck\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"frontiers_left\": 2,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"frontiers_left_xyz\": [[1.00, 2.00, 0.75], [-3.00, 4.50, 0.75]]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"abandoned_goals\": 1,"), std::string::npos) << j;
 }
 
 // The closed loop: detector + planner explore the room.
@@ -233,7 +268,7 @@ TEST(Episode, SameSeedIsByteIdenticalAnotherSeedDiffers) {
   explore("ada", 8, c, T);
   const std::string ta = readFile(a + "/trajectory.csv"), tb = readFile(b + "/trajectory.csv"),
                     tc = readFile(c + "/trajectory.csv");
-  ASSERT_GT(lines(ta).size(), 90u);
+  ASSERT_GT(lines(ta).size(), 60u);  // seed 7 explores the room by 16.5 s (complete)
   EXPECT_EQ(ta, tb);
   EXPECT_NE(ta, tc);
   const std::string ma = readFile(a + "/metrics.csv"), mb = readFile(b + "/metrics.csv");

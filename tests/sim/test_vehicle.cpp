@@ -216,6 +216,36 @@ TEST(Vehicle, HardStopAgainstLowObstacleCounts) {
   EXPECT_GE(v.collisions(), 1);
 }
 
+TEST(Vehicle, DrivesOverAFiveCentimetreCurbWithoutACollision) {
+  // A 5 cm curb (below step_height 0.10 m), 2 m deep: up, across and down again.
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -5, 0}, {6.0f, 5, 0.05f});
+  Vehicle v(m, Pose{}, VehicleParams{});
+  settle(v);
+  double top = -1;
+  v.setCommand(1.0, 0.0);
+  for (int i = 0; i < 2000 && v.pose().position.x() < 9.0; ++i) {
+    v.step();
+    if (std::abs(v.pose().position.x() - 5.0) < 0.5) top = std::max(top, v.pose().position.z());
+  }
+  EXPECT_GT(v.pose().position.x(), 9.0);  // it got across in 10 s at 1 m/s
+  EXPECT_NEAR(top, 0.05, 0.01);            // on the curb in between
+  EXPECT_NEAR(v.pose().position.z(), 0.0, 0.01);
+  EXPECT_EQ(v.collisions(), 0);
+}
+
+TEST(Vehicle, AFifteenCentimetreStepStopsTheVehicleAndCounts) {
+  // A step of 0.15 m (above step_height, below the chassis bottom of 0.15 m): the
+  // wheels are stopped by a face higher than the step height.
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -5, 0}, {6.0f, 5, 0.15f});
+  Vehicle v(m, Pose{}, VehicleParams{});
+  settle(v);
+  run(v, 1.0, 0.0, 8.0);
+  EXPECT_LT(v.pose().position.x() + 0.3, 4.02);
+  EXPECT_GE(v.collisions(), 1);
+}
+
 TEST(Vehicle, SlidesAlongWallAtAnAngle) {
   // Approaching a wall at 30 deg: it stays outside, slides along it, counts one event.
   TriangleMesh m = flatFloor();

@@ -33,7 +33,7 @@ message(STATUS "${WORLD}/${DETECTOR}: status ${status}, explored ${volume} m3 (f
                "traveled ${traveled} m, ${windows} windows, ${collisions} collisions, RTF ${rtf}")
 
 set(failures "")
-if(NOT (status STREQUAL "timeout" OR status STREQUAL "complete"))
+if(NOT (status STREQUAL "timeout" OR status STREQUAL "complete"))  # stuck fails a smoke run
   string(APPEND failures "status is '${status}' (${reason}); ")
 endif()
 if(NOT collisions EQUAL 0)
