@@ -178,6 +178,30 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
       for (int k = 0; k < K; ++k) o[k] = up[k] + row[k];
     }
   }
+  // Least squares z = a x + b y + c over sums S (see K); grad = |(a, b)| / cell. The cell
+  // must also lie on that plane within one step (offset): the flat top of a box or car
+  // whose neighbourhood is floor fits a tilted or low plane, not its own height.
+  const auto planeFit = [this](const double* S, int ix, int iy, float cz, double& grad, double& offset) {
+    const double n = S[0];
+    double a = 0.0, b = 0.0;
+    offset = 0.0;
+    if (n >= 3) {
+      const double cuu = S[4] - S[1] * S[1] / n, cvv = S[5] - S[2] * S[2] / n, cuv = S[6] - S[1] * S[2] / n;
+      const double cuz = S[7] - S[1] * S[3] / n, cvz = S[8] - S[2] * S[3] / n;
+      const double det = cuu * cvv - cuv * cuv;
+      if (det > 1e-9 * std::max(1.0, cuu * cvv)) {
+        a = (cuz * cvv - cvz * cuv) / det;
+        b = (cvz * cuu - cuz * cuv) / det;
+      } else if (cuu > 1e-9) {
+        a = cuz / cuu;
+      } else if (cvv > 1e-9) {
+        b = cvz / cvv;
+      }
+      offset = S[3] / n + a * (ix - S[1] / n) + b * (iy - S[2] / n) - double(cz);
+    }
+    grad = std::hypot(a, b) / cell_;
+  };
+  const double level_band = step + tan_max * P.slope_radius;
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
       SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
@@ -198,29 +222,36 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
       const double* C = &sat_[(std::size_t(y1) * W + x0) * K];
       const double* D = &sat_[(std::size_t(y0) * W + x0) * K];
       for (int k = 0; k < K; ++k) S[k] = A[k] - B[k] - C[k] + D[k];
-      const double n = S[0];
-      // Least squares z = a x + b y + c over the window. The cell must also lie on that
-      // plane within one step: the flat top of a box or car whose neighbourhood is floor
-      // fits a tilted or low plane, not its own height.
-      double a = 0.0, b = 0.0, offset = 0.0;
-      if (n >= 3) {
-        const double cuu = S[4] - S[1] * S[1] / n, cvv = S[5] - S[2] * S[2] / n, cuv = S[6] - S[1] * S[2] / n;
-        const double cuz = S[7] - S[1] * S[3] / n, cvz = S[8] - S[2] * S[3] / n;
-        const double det = cuu * cvv - cuv * cuv;
-        if (det > 1e-9 * std::max(1.0, cuu * cvv)) {
-          a = (cuz * cvv - cvz * cuv) / det;
-          b = (cvz * cuu - cuz * cuv) / det;
-        } else if (cuu > 1e-9) {
-          a = cuz / cuu;
-        } else if (cvv > 1e-9) {
-          b = cvz / cvv;
+      double grad = 0.0, offset = 0.0;
+      planeFit(S, ix, iy, c.z, grad, offset);
+      const bool clear_ok = c.clearance >= P.vehicle_height - 1e-6;
+      bool flat = grad <= tan_max && std::abs(offset) <= step;
+      if (!flat && step_ok && clear_ok) {
+        // The neighbourhood may mix levels: a car's roof 1 m above the floor in front of
+        // it tilted that floor's plane past the slope limit, and a robot standing there
+        // found no edge out (garage, DSVP, seed 1). Refit over the cells at about this
+        // cell's level (within a step plus what the steepest slope rises over the radius).
+        // Only when what is left out is higher: a cell with much lower ones around is the
+        // top of a table, a box or a car, not floor.
+        double L[K] = {0};
+        bool lower = false;
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const SurfaceCell& o = cells_[std::size_t(y) * nx_ + x];
+            if (!o.known) continue;
+            if (o.z < c.z - level_band) lower = true;
+            if (std::abs(o.z - c.z) > level_band) continue;
+            const double u = x, w = y, z = o.z;
+            const double v[K] = {1, u, w, z, u * u, w * w, u * w, u * z, w * z};
+            for (int k = 0; k < K; ++k) L[k] += v[k];
+          }
+        if (!lower) {
+          planeFit(L, ix, iy, c.z, grad, offset);
+          flat = grad <= tan_max && std::abs(offset) <= step;
         }
-        offset = S[3] / n + a * (ix - S[1] / n) + b * (iy - S[2] / n) - double(c.z);
       }
-      const double grad = std::hypot(a, b) / cell_;
       c.slope_deg = float(std::atan(grad) * 180.0 / kPi);
-      c.traversable = step_ok && grad <= tan_max && std::abs(offset) <= step &&
-                      c.clearance >= P.vehicle_height - 1e-6;
+      c.traversable = step_ok && flat && clear_ok;
     }
 
   // Under the robot: it stands there, whatever the voxels say. (In a doorway, stray hits

@@ -363,27 +363,47 @@ TEST(LocalView, MatchesABruteForceOracleOnRandomMaps) {
       for (int ix = 0; ix < v.nx(); ++ix) {
         const SurfaceCell& c = v.at(ix, iy);
         if (!c.known) continue;
-        Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-        bool step_ok = true;
-        int n = 0;
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dx = -r; dx <= r; ++dx) {
-            const int x = ix + dx, y = iy + dy;
-            if (x < 0 || y < 0 || x >= v.nx() || y >= v.ny() || !v.at(x, y).known) continue;
-            const double z = v.at(x, y).z - c.z;
-            if (std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(z) > step) step_ok = false;
-            const Eigen::Vector3d row(dx, dy, 1);
-            A += row * row.transpose();
-            rhs += row * z;
-            ++n;
+        // Fit over the neighbours within `band` of the cell's height (all of them first;
+        // if that plane is too steep or misses the cell, those at about its level).
+        bool step_ok = true, lower = false;
+        const auto fit = [&](double band, bool& ok, Eigen::Vector3d& sol) {
+          Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+          Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+          int n = 0;
+          for (int dy = -r; dy <= r; ++dy)
+            for (int dx = -r; dx <= r; ++dx) {
+              const int x = ix + dx, y = iy + dy;
+              if (x < 0 || y < 0 || x >= v.nx() || y >= v.ny() || !v.at(x, y).known) continue;
+              const double z = v.at(x, y).z - c.z;
+              if (std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(z) > step) step_ok = false;
+              if (z < -band) lower = true;
+              if (std::abs(z) > band) continue;
+              const Eigen::Vector3d row(dx, dy, 1);
+              A += row * row.transpose();
+              rhs += row * z;
+              ++n;
+            }
+          ok = n >= 3 && std::abs(A.determinant()) >= 1e-6;  // degenerate: any answer
+          if (ok) sol = A.ldlt().solve(rhs);
+        };
+        bool ok = false;
+        Eigen::Vector3d sol;
+        fit(1e9, ok, sol);
+        if (!ok) continue;
+        double slope = std::atan(std::hypot(sol[0], sol[1]) / res) * 180 / M_PI;
+        const bool clear_ok = c.clearance >= tp.vehicle_height - 1e-6;
+        bool flat = slope <= tp.max_slope_deg && std::abs(sol[2]) <= step;
+        if (!flat && step_ok && clear_ok) {
+          Eigen::Vector3d level_sol;
+          fit(step + std::tan(tp.max_slope_deg * M_PI / 180) * tp.slope_radius, ok, level_sol);
+          if (!lower) {  // what was left out is all higher: floor beside an object
+            if (!ok) continue;
+            slope = std::atan(std::hypot(level_sol[0], level_sol[1]) / res) * 180 / M_PI;
+            flat = slope <= tp.max_slope_deg && std::abs(level_sol[2]) <= step;
           }
-        if (n < 3 || std::abs(A.determinant()) < 1e-6) continue;  // degenerate: any answer
-        const Eigen::Vector3d sol = A.ldlt().solve(rhs);
-        const double slope = std::atan(std::hypot(sol[0], sol[1]) / res) * 180 / M_PI;
+        }
         EXPECT_NEAR(c.slope_deg, slope, 1e-2) << trial << " " << ix << "," << iy;
-        const bool trav = step_ok && slope <= tp.max_slope_deg && std::abs(sol[2]) <= step &&
-                          c.clearance >= tp.vehicle_height - 1e-6;
+        const bool trav = step_ok && flat && clear_ok;
         if (std::abs(slope - tp.max_slope_deg) > 0.05 && std::abs(std::abs(sol[2]) - step) > 1e-3) {
           EXPECT_EQ(c.traversable, trav) << trial << " " << ix << "," << iy;
         }
