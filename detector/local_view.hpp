@@ -25,7 +25,10 @@ struct TerrainParams {
                                     // safety layer's clearance) and not an 0.7 m one (5 cm a side)
   double obstacle_height = 0.2;     // m above the surface that counts as an obstacle (step)
   double vehicle_height = 1.0;      // m of overhead clearance the vehicle needs
-  double max_slope_deg = 20.0;      // deg; worlds have <= 15 deg slopes, plus margin
+  double max_slope_deg = 25.0;      // deg; the vehicle holds 25 deg (VehicleParams). 20 deg ramps and
+                                    // hills read above 22 deg in places in the plane fit of the voxel
+                                    // staircase: at 22 no tree grew up the hillside's 20 deg slope in
+                                    // 120 s (ada, dsvp), at 25 DSVP's did (measured here)
   double max_step = 0.25;           // m; largest surface height jump between neighbours
   double search_up = 1.5;           // m above the reference level to look for a surface
   double search_down = 2.0;         // m below the reference level to look for a surface

@@ -18,7 +18,8 @@ struct VehicleParams {
   double max_accel = 2.5;          // m/s^2
   double max_yaw_rate_deg = 90.0;  // deg/s
   double physics_hz = 200.0;       // fixed physics step
-  double max_slope_deg = 20.0;     // slopes the vehicle can hold on (steeper: no traction)
+  double max_slope_deg = 25.0;     // slopes the vehicle can hold on (steeper: no traction); our choice:
+                                   // 20 deg ramps and hills plus the tilt of crests and voxel-read slopes
   // Collision counting (our choice, see Vehicle::collisions()).
   double obstacle_normal_z = 0.5;  // contact normals with |n.z| below this are obstacles (> 60 deg from vertical)
   double step_height = 0.10;       // m; CMU environment's ground threshold: a wheel touching a steep face

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generates the three shipped worlds (worlds/corridor.yaml, forest.yaml, garage.yaml).
+"""Generates the shipped worlds (worlds/corridor, forest, garage, office, decks, hillside .yaml).
 
 Deterministic: fixed seeds, Python's own Mersenne Twister (random.Random(seed) is
 specified the same on every platform), numbers printed with fixed precision.
@@ -339,6 +339,186 @@ def garage():
     return w.text(([0, 0, 0], [LX, LY, 11.0]), {"x": start[0], "y": start[1], "yaw_deg": 0})
 
 
+# --------------------------------------------------------------------------- office
+def office():
+    """Office floor of 12 rooms behind 0.8-0.9 m doors with frames, furniture.
+
+    Returns (text, rooms): rooms as (x0, x1, y0, y1) of their inner faces.
+    """
+    rng = random.Random(20261301)
+    LX, LY, FLOOR, H, WT = 30.0, 22.0, 0.45, 2.7, 0.2   # size, floor top, room height, wall thickness
+    w = World("office", "Office floor, 30 x 22 m: a 1.8 m corridor, 12 rooms of 5 x 9.9 m behind doors of "
+              "0.80-0.90 m (with frames, 2.1 m high), desks, chairs and cabinets; walls 2.7 m under a ceiling.")
+    w.add("box", "floor", position=[LX / 2, LY / 2, FLOOR - 0.3], size=[LX + 1, LY + 1, 0.3])
+    w.add("box", "ceiling", position=[LX / 2, LY / 2, FLOOR + H], size=[LX + 1, LY + 1, 0.2])
+    z, top = FLOOR, FLOOR + H
+    for pos, size in (([LX / 2, 0, z], [LX + WT, WT, H]), ([LX / 2, LY, z], [LX + WT, WT, H]),
+                      ([0, LY / 2, z], [WT, LY, H]), ([LX, LY / 2, z], [WT, LY, H])):
+        w.add("box", "wall", position=pos, size=size)
+    CY0, CY1 = 10.0, 12.0  # corridor walls' centre lines: 1.8 m between faces
+    rooms = []
+    for side, (wy, ry0, ry1) in enumerate(((CY0, 0.0, CY0), (CY1, CY1, LY))):
+        # The corridor wall of this side, cut at each door (door width between the frames).
+        cuts = []
+        for k in range(6):
+            x0, x1 = 5.0 * k, 5.0 * (k + 1)
+            rooms.append((x0 + WT / 2, x1 - WT / 2, ry0 + WT / 2, ry1 - WT / 2))
+            width = rng.choice((0.8, 0.85, 0.9))
+            cx = rng.uniform(x0 + 1.2, x1 - 1.2)
+            cuts.append((cx - width / 2 - 0.05, cx + width / 2 + 0.05, cx, width))
+            if k > 0:  # partition between rooms
+                w.add("box", "wall", position=[x0, (ry0 + ry1) / 2, z], size=[WT, ry1 - ry0 - WT, H])
+        xs = [0.0] + [c for a, b, _, _ in cuts for c in (a, b)] + [LX]
+        for a, b in zip(xs[0::2], xs[1::2]):
+            w.add("box", "wall", position=[(a + b) / 2, wy, z], size=[b - a, WT, H])
+        for a, b, cx, width in cuts:
+            # Door frame: 5 cm posts inside the opening, 3 cm proud of both wall faces, and the
+            # wall above the 2.1 m door head.
+            for px in (a + 0.025, b - 0.025):
+                w.add("box", "frame", position=[px, wy, z], size=[0.05, WT + 0.06, 2.1])
+            w.add("box", "wall", position=[cx, wy, z + 2.1], size=[b - a, WT, H - 2.1])
+    # Furniture, kept 1.6 m clear of each door and 0.6 m of the walls.
+    for (x0, x1, y0, y1) in rooms:
+        door_y = CY0 if y1 <= CY0 + 0.1 else CY1
+        placed = []
+        for kind, n in (("desk", 2), ("chair", 2), ("cabinet", 1)):
+            for _ in range(n):
+                for _try in range(50):
+                    if kind == "desk":
+                        sx, sy, sz = (1.4, 0.7, 0.75)
+                    elif kind == "chair":
+                        sx, sy, sz = (0.5, 0.5, 0.45)
+                    else:
+                        sx, sy, sz = (1.2, 0.45, 1.8)
+                    if rng.random() < 0.5:
+                        sx, sy = sy, sx
+                    x = rng.uniform(x0 + 0.6 + sx / 2, x1 - 0.6 - sx / 2)
+                    y = rng.uniform(y0 + 0.6 + sy / 2, y1 - 0.6 - sy / 2)
+                    if abs(y - door_y) < 1.6 + sy / 2:
+                        continue
+                    if any(abs(x - px) < (sx + psx) / 2 + 1.0 and abs(y - py) < (sy + psy) / 2 + 1.0
+                           for px, py, psx, psy in placed):
+                        continue
+                    placed.append((x, y, sx, sy))
+                    w.add("box", kind, position=[x, y, z], size=[sx, sy, sz])
+                    break
+    text = w.text(([0, 0, 0], [LX, LY, FLOOR + H + 0.2]), {"x": 2.0, "y": 11.0, "yaw_deg": 0})
+    return text, rooms
+
+
+# --------------------------------------------------------------------------- decks
+def decks():
+    """Car park of three decks joined by 19 deg ramps, 5 cm curbs before each ramp and a
+    5 cm kerbed walkway on the ground deck."""
+    rng = random.Random(20261302)
+    LX, LY = 60.0, 40.0
+    TOP = [0.45, 3.45, 6.45, 9.45]   # deck tops (levels 0, 1, 2) and the roof
+    T, RW, ANG = 0.3, 4.0, 19.0
+    RL = (TOP[1] - TOP[0]) / math.tan(math.radians(ANG))  # 8.71 m
+    w = World("decks", "Car park, 60 x 40 m: three decks 3 m apart under a roof, joined by walled 19 deg "
+              "ramps of 8.7 m; 5 cm curbs across each ramp's approach and a 5 cm kerbed walkway; "
+              "pillars every 10 m, parked cars.")
+    # Ramp A: level 0 -> 1 rising along +x (south side); ramp B: level 1 -> 2 rising along -x (north side).
+    ramps = [dict(x0=22.0, x1=22.0 + RL, y0=3.0, y1=3.0 + RW, level=0, yaw=0),
+             dict(x0=38.0 - RL, x1=38.0, y0=LY - 3.0 - RW, y1=LY - 3.0, level=1, yaw=180)]
+    for lvl, top in enumerate(TOP):
+        holes = [{"min": [rp["x0"] - LX / 2, rp["y0"] - LY / 2], "max": [rp["x1"] - LX / 2, rp["y1"] - LY / 2]}
+                 for rp in ramps if rp["level"] + 1 == lvl]
+        kw = dict(position=[LX / 2, LY / 2, top], size=[LX, LY], thickness=T)
+        if holes:
+            kw["holes"] = holes
+        w.add("slab", "roof" if lvl == 3 else "floor%d" % lvl, **kw)
+    for rp in ramps:
+        z, zu = TOP[rp["level"]], TOP[rp["level"] + 1]
+        w.add("ramp", "ramp", position=[(rp["x0"] + rp["x1"]) / 2, (rp["y0"] + rp["y1"]) / 2, z], length=RL,
+              width=RW, rise=zu - z, yaw_deg=rp["yaw"])
+        for y in (rp["y0"] - 0.1, rp["y1"] + 0.1):
+            w.add("box", "ramp_wall", position=[(rp["x0"] + rp["x1"]) / 2, y, z], size=[RL, 0.2, zu - z + 1.1])
+        low_x = rp["x0"] - 0.1 if rp["yaw"] == 0 else rp["x1"] + 0.1
+        w.add("box", "railing", position=[low_x, (rp["y0"] + rp["y1"]) / 2, zu], size=[0.2, RW + 0.4, 1.1])
+        # A 5 cm curb, 0.3 m deep, across the approach 3 m before the foot of the ramp.
+        foot = rp["x0"] - 3.0 if rp["yaw"] == 0 else rp["x1"] + 3.0
+        w.add("box", "curb", position=[foot, (rp["y0"] + rp["y1"]) / 2, z], size=[0.3, RW + 2.0, 0.05])
+    # Ground deck: a 3 m walkway along the north parapet, 5 cm up.
+    w.add("box", "walkway", position=[LX / 2, LY - 1.7, TOP[0]], size=[LX - 0.4, 3.0, 0.05])
+
+    def near_ramp(x, y, lvl, margin):
+        for rp in ramps:
+            if rp["level"] in (lvl, lvl - 1):
+                xa, xb = min(rp["x0"], rp["x1"]) - 6.0, max(rp["x0"], rp["x1"]) + 6.0
+                if xa - margin < x < xb + margin and rp["y0"] - 2.0 - margin < y < rp["y1"] + 2.0 + margin:
+                    return True
+        return False
+
+    start = (8.0, 20.0)
+    for lvl in range(3):
+        z, zc = TOP[lvl], TOP[lvl + 1] - T
+        for i in range(5):
+            for j in range(3):
+                x, y = 10.0 + 10 * i, 10.0 + 10 * j
+                if not near_ramp(x, y, lvl, 0.5):
+                    w.add("box", "pillar", position=[x, y, z], size=[0.6, 0.6, zc - z])
+        for pos, size in (([LX / 2, 0.1, z], [LX, 0.2, 1.1]), ([LX / 2, LY - 0.1, z], [LX, 0.2, 1.1]),
+                          ([0.1, LY / 2, z], [0.2, LY, 1.1]), ([LX - 0.1, LY / 2, z], [0.2, LY, 1.1])):
+            w.add("box", "parapet", position=pos, size=size)
+        for i in range(5):
+            for j in (1, 2):
+                for s in range(4):
+                    x, y = 5.0 + 10 * i + (s - 1.5) * 2.5 + 5.0, 10.0 * j + 5.0
+                    if rng.random() > 0.4 or near_ramp(x, y, lvl, 2.5):
+                        continue
+                    if lvl == 0 and math.hypot(x - start[0], y - start[1]) < 5:
+                        continue
+                    yaw = rng.uniform(-4, 4)
+                    w.add("box", "car", position=[x, y, z + 0.15], size=[1.8, 4.4, 0.75], yaw_deg=yaw)
+                    w.add("box", "cabin", position=[x, y + rng.uniform(-0.3, 0.3), z + 0.9], size=[1.6, 2.4, 0.55],
+                          yaw_deg=yaw)
+    return w.text(([0, 0, 0], [LX, LY, TOP[3] + 0.1]), {"x": start[0], "y": start[1], "yaw_deg": 0})
+
+
+# --------------------------------------------------------------------------- hillside
+def hillside():
+    """A 20 deg hillside between two flats, with trees and rocks."""
+    rng = random.Random(20261303)
+    S, CELL = 60.0, 1.0
+    X0, X1, ANG = -12.0, 12.0, 20.0
+    RISE = (X1 - X0) * math.tan(math.radians(ANG))  # 8.74 m
+    w = World("hillside", "Hillside, 60 x 60 m: a lower and an upper flat joined by a 24 m wide band of "
+              "20 deg slope (8.7 m of rise) across the whole width; 40 trees and 15 rocks.")
+
+    def h(x):
+        return 0.0 if x <= X0 else RISE if x >= X1 else (x - X0) * math.tan(math.radians(ANG))
+
+    n = int(S / CELL) + 1
+    rows = []
+    for j in range(n):
+        rows.append([round(h(-S / 2 + i * CELL), 3) for i in range(n)])
+    w.items.append("  - {type: heightfield, tag: ground, position: [0, 0, 0.45], size: [%s, %s], cell: %s, "
+                   "heights: [%s]}\n" % (num(S), num(S), num(CELL),
+                                         ", ".join("[" + ", ".join(num(v) for v in r) + "]" for r in rows)))
+    placed = []
+
+    def free(x, y, d):
+        return math.hypot(x + 22.0, y) > 4.0 and all(math.hypot(x - px, y - py) > d for px, py in placed)
+
+    for kind, count in (("tree", 40), ("rock", 15)):
+        k = 0
+        while k < count:
+            x, y = rng.uniform(-27, 27), rng.uniform(-27, 27)
+            if not free(x, y, 3.0):
+                continue
+            placed.append((x, y))
+            k += 1
+            if kind == "tree":
+                w.add("cylinder", "trunk", position=[x, y, -0.3], radius=rng.uniform(0.15, 0.35), height=6.0,
+                      segments=12, ground_relative=True)
+            else:
+                s = rng.uniform(0.5, 1.2)
+                w.add("box", "rock", position=[x, y, -0.3 * s], size=[s, s * rng.uniform(0.6, 1.0), s * 0.7],
+                      yaw_deg=rng.uniform(0, 360), ground_relative=True)
+    return w.text(([-S / 2 + 1, -S / 2 + 1, -1], [S / 2 - 1, S / 2 - 1, 18]), {"x": -22.0, "y": 0, "yaw_deg": 0})
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "worlds"))
@@ -346,7 +526,9 @@ def main():
     args = ap.parse_args()
     c, n_rooms, n_halls = corridor()
     assert n_rooms >= 20, n_rooms
-    texts = {"corridor": c, "forest": forest(), "garage": garage()}
+    office_text, _ = office()
+    texts = {"corridor": c, "forest": forest(), "garage": garage(), "office": office_text, "decks": decks(),
+             "hillside": hillside()}
     bad = 0
     for name, text in texts.items():
         path = os.path.join(args.out, name + ".yaml")

@@ -139,6 +139,20 @@ TEST(Vehicle, ClimbsFifteenDegreeRampOntoSlab) {
   EXPECT_EQ(v.collisions(), 0);
 }
 
+TEST(Vehicle, ClimbsTwentyDegreeRampOntoSlab) {
+  // The steepest ramps and hills of the worlds (decks: 19 deg, hillside: 20 deg).
+  const double h = 3.0;
+  Pose start;
+  start.position = {-2, 0, 0};
+  Vehicle v(rampWorld(h, 20.0), start, VehicleParams{});
+  settle(v);
+  run(v, 1.5, 0.0, 14.0);
+  const Pose p = v.pose();
+  EXPECT_GT(p.position.x(), 2.0 + h / std::tan(20.0 * kDeg) + 1.0);
+  EXPECT_NEAR(p.position.z(), h, 0.02);
+  EXPECT_EQ(v.collisions(), 0);
+}
+
 TEST(Vehicle, HoldsStillOnRamp) {
   // Parked mid-ramp with no command it neither slides nor tips.
   Pose start;
@@ -375,7 +389,7 @@ TEST(Vehicle, Deterministic) {
 }
 
 TEST(Vehicle, CannotClimbBeyondMaxSlope) {
-  // A 30 deg ramp is beyond max_slope_deg (20): no traction, it does not get up.
+  // A 30 deg ramp is beyond max_slope_deg (25): no traction, it does not get up.
   Pose start;
   start.position = {-2, 0, 0};
   Vehicle v(rampWorld(2.0, 30.0), start, VehicleParams{});

@@ -156,8 +156,8 @@ TEST(WorldFiles, GeneratorOutputIsCommitted) {
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "worlds/*.yaml differ from tools/gen_worlds.py's output";
 }
 
-TEST(WorldFiles, AllThreeLoadWithModerateTriangleCounts) {
-  for (const char* name : {"corridor", "forest", "garage"}) {
+TEST(WorldFiles, AllShippedWorldsLoadWithModerateTriangleCounts) {
+  for (const char* name : {"corridor", "forest", "garage", "office", "decks", "hillside"}) {
     const World& w = shipped(name);
     EXPECT_EQ(w.name, name);
     EXPECT_FALSE(w.description.empty());
@@ -165,7 +165,7 @@ TEST(WorldFiles, AllThreeLoadWithModerateTriangleCounts) {
     EXPECT_LT(w.mesh.triangles.size(), 300000u) << name;
     EXPECT_TRUE(w.bounds.contains(w.start.position)) << name;
     const double gt = groundTruthSurfaceVolume(w, 0.5);
-    EXPECT_GT(gt, 2000.0) << name;
+    EXPECT_GT(gt, 1000.0) << name;  // the office: 1241 m^3
     EXPECT_LT(gt, w.bounds.volume()) << name;
   }
 }

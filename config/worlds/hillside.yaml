@@ -1,0 +1,11 @@
+# DSVP forest defaults (reference-setup.md, DSVP table), as for the forest.
+map:
+  resolution: 0.35
+rrt:
+  steer_max: 1.3
+  steer_min: 1.3
+dsvp:
+  cutoff_new_nodes: 200
+  loop_count_factor: 1000
+gain:
+  min_effective_gain: 5
