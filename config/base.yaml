@@ -14,5 +14,7 @@ episode:
 # (3 x 3 cells) it still touched the test room's wall turning at a goal 0.43 m
 # from it. 0.65 m: 3 x 3 cells plus one more on each axis at 0.30 m, 3 x 3 at
 # 0.35 m; zero collisions in every smoke run and the room test.
+# It is the turning circle: checked at nodes and where a path turns in place; edges
+# are checked with the body itself oriented along them (terrain.body_*).
 terrain:
   footprint_radius: 0.65
