@@ -97,6 +97,7 @@ struct Vehicle::Impl {
     Eigen::Vector3d p;  // contact point on the body, world frame
   };
   std::vector<Contact> obstacle_contacts;
+  std::vector<Contact> step_contacts;  // wheels on the edge of a curb or step they can climb
 
   // Collision events.
   long collisions = 0;
@@ -105,22 +106,37 @@ struct Vehicle::Impl {
   double stall_time = 0.0;
 
   void classifyContacts();
-  // A steep contact of a wheel: does the world's face there rise above step_height?
-  bool faceAboveStep(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& origin,
-                     const Eigen::Vector3d& up) const;
+  // Centre (world) of the wheel nearest to point p.
+  Eigen::Vector3d wheelCentre(const Eigen::Vector3d& p) const;
+  // A steep contact of the wheel centred at c at point p: does the world's face there
+  // rise more than step_height above the wheel's bottom?
+  bool faceAboveStep(const Eigen::Vector3d& c, const Eigen::Vector3d& p) const;
 };
 
-bool Vehicle::Impl::faceAboveStep(const Eigen::Vector3d& pt, const Eigen::Vector3d& n, const Eigen::Vector3d& origin,
-                                  const Eigen::Vector3d& up) const {
+Eigen::Vector3d Vehicle::Impl::wheelCentre(const Eigen::Vector3d& pt) const {
+  const btTransform& T = body->getWorldTransform();
+  const double wx = p.length / 2 - wheel_r, wy = p.width / 2 - wheel_r;
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_d = 1e300;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d c = toEigen(T * toBt({(i & 1) ? wx : -wx, (i & 2) ? wy : -wy, wheel_r - com_h}));
+    if ((c - pt).squaredNorm() < best_d) best_d = (c - pt).squaredNorm(), best = c;
+  }
+  return best;
+}
+
+bool Vehicle::Impl::faceAboveStep(const Eigen::Vector3d& centre, const Eigen::Vector3d& pt) const {
   if (!ground) return false;
-  // A ray in the body's tangent plane, step_height + 1 cm above its ground contact,
-  // from inside the wheel towards the face: it hits a wall or a high step, and passes
-  // over a curb whose edge the wheel rolls on.
-  Eigen::Vector3d d = -(n - n.dot(up) * up);
-  if (d.norm() < 1e-6) return true;
+  // A level ray step_height + 1 cm above the wheel's bottom, from the wheel's centre
+  // towards the contact: it hits a wall or a high step, and passes over a curb whose
+  // edge the wheel rolls on. Level, not in the body's plane: a body pitched on the
+  // curb's edge would aim it into the curb's top. (The contact normal is no guide: at
+  // internal edges it is snapped to the face's, horizontal on a curb's side.)
+  Eigen::Vector3d d(pt.x() - centre.x(), pt.y() - centre.y(), 0.0);
+  if (d.norm() < 1e-6) return false;  // under the wheel: ground
   d.normalize();
-  const Eigen::Vector3d base = pt + up * (p.step_height + 0.01 - (pt - origin).dot(up));
-  const Eigen::Vector3d from = base - d * wheel_r, to = base + d * (0.5 * wheel_r);
+  const Eigen::Vector3d from(centre.x(), centre.y(), centre.z() - wheel_r + p.step_height + 0.01);
+  const Eigen::Vector3d to = from + d * (1.5 * wheel_r);
   btTransform tf, tt;
   tf.setIdentity();
   tt.setIdentity();
@@ -134,6 +150,7 @@ bool Vehicle::Impl::faceAboveStep(const Eigen::Vector3d& pt, const Eigen::Vector
 void Vehicle::Impl::classifyContacts() {
   grounded = obstacle = touching = false;
   obstacle_contacts.clear();
+  step_contacts.clear();
   const btTransform& T = body->getWorldTransform();
   const Eigen::Vector3d up = toEigen(T.getBasis().getColumn(2));
   const Eigen::Vector3d origin = toEigen(T.getOrigin()) - up * com_h;  // ground contact
@@ -151,10 +168,13 @@ void Vehicle::Impl::classifyContacts() {
       if (std::abs(n.z()) < p.obstacle_normal_z) {
         const Eigen::Vector3d at = toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
         // Below the chassis only the wheels reach; a wheel on a curb's edge climbs it.
-        const bool wheel_contact = (at - origin).dot(up) < chassis_bottom - 0.01;
-        if (wheel_contact && !faceAboveStep(at, n, origin, up)) {
-          grounded = true;
-          continue;
+        if ((at - origin).dot(up) < chassis_bottom - 0.01) {
+          const Eigen::Vector3d c = wheelCentre(at);
+          if (!faceAboveStep(c, at)) {
+            grounded = true;
+            if ((c - at).norm() > 1e-6) step_contacts.push_back({(c - at).normalized(), at});
+            continue;
+          }
         }
         obstacle = true;
         obstacle_contacts.push_back({n, at});
@@ -328,6 +348,14 @@ void Vehicle::step() {
       n.normalize();
       const double into = v_new.dot(n) + s.cmd_yaw_rate * up.cross(c.p - com).dot(n);
       if (into < 0) v_new -= into * n;
+    }
+    // A wheel on a curb's edge rolls up over it: the motion into the edge (along the
+    // edge-to-centre direction) is turned along it, up and on. Left to the solver, the
+    // push at the wheel pitched the body nose-down onto the edge at low speed (28 deg at
+    // 0.3 m/s on a 5 cm curb) and it never got up.
+    for (const Impl::Contact& c : s.step_contacts) {
+      const double into = v_new.dot(c.n);
+      if (into < 0) v_new -= into * c.n;
     }
   } else if (s.grounded) {
     // Too steep to hold: no traction, the body slides down, slowed as by friction.

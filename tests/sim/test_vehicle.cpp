@@ -248,6 +248,22 @@ TEST(Vehicle, DrivesOverAFiveCentimetreCurbWithoutACollision) {
   EXPECT_EQ(v.collisions(), 0);
 }
 
+TEST(Vehicle, DrivesOverAFiveCentimetreCurbSlowlyAndAtAnAngle) {
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -10, 0}, {12.0f, 10, 0.05f});
+  for (const double yaw_deg : {0.0, 45.0}) {
+    for (const double speed : {0.3, 2.0}) {
+      Pose start;
+      start.yaw = yaw_deg * kDeg;
+      Vehicle v(m, start, VehicleParams{});
+      settle(v);
+      run(v, speed, 0.0, 6.0 / speed + 2.0);
+      EXPECT_NEAR(v.pose().position.z(), 0.05, 0.01) << yaw_deg << " " << speed;  // up on the curb
+      EXPECT_EQ(v.collisions(), 0) << yaw_deg << " " << speed;
+    }
+  }
+}
+
 TEST(Vehicle, AFifteenCentimetreStepStopsTheVehicleAndCounts) {
   // A step of 0.15 m (above step_height, below the chassis bottom of 0.15 m): the
   // wheels are stopped by a face higher than the step height.
