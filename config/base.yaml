@@ -16,5 +16,11 @@ episode:
 # 0.35 m; zero collisions in every smoke run and the room test.
 # It is the turning circle: checked at nodes and where a path turns in place; edges
 # are checked with the body itself oriented along them (terrain.body_*).
+# body_margin: 0.15 m a side, not the 0.075 m default (which fits the body through an
+# 0.8 m gap): the safety layer keeps 0.1 m (safety.clearance) and the follower strays
+# a few cm, so edges planned closer were fought by it. Corridor, ada, seed 1, 600 s:
+# 0.075 m -> 5133 m^3, 28982 vetoes, 41 goals abandoned; 0.15 m -> 7119 m^3, 9427
+# vetoes, 12 abandoned (the 0.65 m disc before: 6256 m^3, 1290 vetoes, 1 abandoned).
 terrain:
   footprint_radius: 0.65
+  body_margin: 0.15

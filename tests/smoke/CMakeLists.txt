@@ -16,13 +16,15 @@ set(SMOKE_MIN_forest_dsvp 7386)  # measured: 10552 m^3
 set(SMOKE_MIN_garage_ada 5508)  # measured: 7869 m^3
 set(SMOKE_MIN_garage_dsvp 6908)  # measured: 9870 m^3
 # The worlds of issue 13 (0.8-0.9 m doors, 19-20 deg slopes, 5 cm curbs), measured with
-# their own first version (seed 1, 120 s):
-set(SMOKE_MIN_office_ada 498)  # measured: 712 m^3
-set(SMOKE_MIN_office_dsvp 479)  # measured: 684 m^3
-set(SMOKE_MIN_decks_ada 1972)  # measured: 2817 m^3
-set(SMOKE_MIN_decks_dsvp 2030)  # measured: 2900 m^3
-set(SMOKE_MIN_hillside_ada 1130)  # measured: 1614 m^3
-set(SMOKE_MIN_hillside_dsvp 1253)  # measured: 1790 m^3
+# their first version (seed 1, 120 s; the office runs end 'complete' at about 26 m of
+# travel: with terrain.body_margin 0.15 no edge passes its doors, so no frontier lies
+# in a room):
+set(SMOKE_MIN_office_ada 422)  # measured: 603 m^3
+set(SMOKE_MIN_office_dsvp 413)  # measured: 590 m^3
+set(SMOKE_MIN_decks_ada 1731)  # measured: 2474 m^3
+set(SMOKE_MIN_decks_dsvp 2061)  # measured: 2945 m^3
+set(SMOKE_MIN_hillside_ada 1180)  # measured: 1686 m^3
+set(SMOKE_MIN_hillside_dsvp 1108)  # measured: 1584 m^3
 
 foreach(world corridor forest garage office decks hillside)
   foreach(detector ada dsvp)
