@@ -178,6 +178,30 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
       for (int k = 0; k < K; ++k) o[k] = up[k] + row[k];
     }
   }
+  // Least squares z = a x + b y + c over sums S (see K); grad = |(a, b)| / cell. The cell
+  // must also lie on that plane within one step (offset): the flat top of a box or car
+  // whose neighbourhood is floor fits a tilted or low plane, not its own height.
+  const auto planeFit = [this](const double* S, int ix, int iy, float cz, double& grad, double& offset) {
+    const double n = S[0];
+    double a = 0.0, b = 0.0;
+    offset = 0.0;
+    if (n >= 3) {
+      const double cuu = S[4] - S[1] * S[1] / n, cvv = S[5] - S[2] * S[2] / n, cuv = S[6] - S[1] * S[2] / n;
+      const double cuz = S[7] - S[1] * S[3] / n, cvz = S[8] - S[2] * S[3] / n;
+      const double det = cuu * cvv - cuv * cuv;
+      if (det > 1e-9 * std::max(1.0, cuu * cvv)) {
+        a = (cuz * cvv - cvz * cuv) / det;
+        b = (cvz * cuu - cuz * cuv) / det;
+      } else if (cuu > 1e-9) {
+        a = cuz / cuu;
+      } else if (cvv > 1e-9) {
+        b = cvz / cvv;
+      }
+      offset = S[3] / n + a * (ix - S[1] / n) + b * (iy - S[2] / n) - double(cz);
+    }
+    grad = std::hypot(a, b) / cell_;
+  };
+  const double level_band = step + tan_max * P.slope_radius;
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
       SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
@@ -198,44 +222,57 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
       const double* C = &sat_[(std::size_t(y1) * W + x0) * K];
       const double* D = &sat_[(std::size_t(y0) * W + x0) * K];
       for (int k = 0; k < K; ++k) S[k] = A[k] - B[k] - C[k] + D[k];
-      const double n = S[0];
-      // Least squares z = a x + b y + c over the window. The cell must also lie on that
-      // plane within one step: the flat top of a box or car whose neighbourhood is floor
-      // fits a tilted or low plane, not its own height.
-      double a = 0.0, b = 0.0, offset = 0.0;
-      if (n >= 3) {
-        const double cuu = S[4] - S[1] * S[1] / n, cvv = S[5] - S[2] * S[2] / n, cuv = S[6] - S[1] * S[2] / n;
-        const double cuz = S[7] - S[1] * S[3] / n, cvz = S[8] - S[2] * S[3] / n;
-        const double det = cuu * cvv - cuv * cuv;
-        if (det > 1e-9 * std::max(1.0, cuu * cvv)) {
-          a = (cuz * cvv - cvz * cuv) / det;
-          b = (cvz * cuu - cuz * cuv) / det;
-        } else if (cuu > 1e-9) {
-          a = cuz / cuu;
-        } else if (cvv > 1e-9) {
-          b = cvz / cvv;
+      double grad = 0.0, offset = 0.0;
+      planeFit(S, ix, iy, c.z, grad, offset);
+      const bool clear_ok = c.clearance >= P.vehicle_height - 1e-6;
+      bool flat = grad <= tan_max && std::abs(offset) <= step;
+      if (!flat && step_ok && clear_ok) {
+        // The neighbourhood may mix levels: a car's roof 1 m above the floor in front of
+        // it tilted that floor's plane past the slope limit, and a robot standing there
+        // found no edge out (garage, DSVP, seed 1). Refit over the cells at about this
+        // cell's level (within a step plus what the steepest slope rises over the radius).
+        // Only when what is left out is higher: a cell with much lower ones around is the
+        // top of a table, a box or a car, not floor.
+        double L[K] = {0};
+        bool lower = false;
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const SurfaceCell& o = cells_[std::size_t(y) * nx_ + x];
+            if (!o.known) continue;
+            if (o.z < c.z - level_band) lower = true;
+            if (std::abs(o.z - c.z) > level_band) continue;
+            const double u = x, w = y, z = o.z;
+            const double v[K] = {1, u, w, z, u * u, w * w, u * w, u * z, w * z};
+            for (int k = 0; k < K; ++k) L[k] += v[k];
+          }
+        if (!lower) {
+          planeFit(L, ix, iy, c.z, grad, offset);
+          flat = grad <= tan_max && std::abs(offset) <= step;
         }
-        offset = S[3] / n + a * (ix - S[1] / n) + b * (iy - S[2] / n) - double(c.z);
       }
-      const double grad = std::hypot(a, b) / cell_;
       c.slope_deg = float(std::atan(grad) * 180.0 / kPi);
-      c.traversable = step_ok && grad <= tan_max && std::abs(offset) <= step &&
-                      c.clearance >= P.vehicle_height - 1e-6;
+      c.traversable = step_ok && flat && clear_ok;
     }
 
   // Under the robot: it stands there, whatever the voxels say. (In a doorway, stray hits
   // of the jamb made a step next to the floor cells the robot stood on: no edge left its
   // node, no tree grew, and the run ended "complete" at 133 s.)
+  // The cells are those under its turning circle or its body (whichever way it heads).
   if (standing) {
     int ix, iy;
+    const double hl = 0.5 * P.body_length + P.body_margin, hw = 0.5 * P.body_width + P.body_margin;
+    const double R = std::max(P.footprint_radius, std::hypot(hl, hw));
+    const int rr = int(std::ceil(R / cell_));
     if (index(standing->x(), standing->y(), ix, iy))
-      for (const auto& [dx, dy] : footprint_) {
-        const int x = ix + dx, y = iy + dy;
-        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-        SurfaceCell& c = cells_[std::size_t(y) * nx_ + x];
-        // Its own level only: not a stray "surface" a metre up beside it.
-        if (c.known && !c.obstacle && std::abs(c.z - ref_z) <= P.max_step + cell_) c.traversable = true;
-      }
+      for (int dy = -rr; dy <= rr; ++dy)
+        for (int dx = -rr; dx <= rr; ++dx) {
+          if (std::hypot(dx * cell_, dy * cell_) > R + 1e-9) continue;
+          const int x = ix + dx, y = iy + dy;
+          if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+          SurfaceCell& c = cells_[std::size_t(y) * nx_ + x];
+          // Its own level only: not a stray "surface" a metre up beside it.
+          if (c.known && !c.obstacle && std::abs(c.z - ref_z) <= P.max_step + cell_) c.traversable = true;
+        }
   }
 
   // The footprint surface per cell, computed on first use: nodeAt and edgeTraversable
@@ -331,16 +368,41 @@ std::optional<double> LocalView::computeFootprintSurface(int ix, int iy) const {
   return sum / n;
 }
 
+bool LocalView::bodyValid(const Eigen::Vector2d& q, const Eigen::Vector2d& u) const {
+  const double hl = 0.5 * params_.body_length + params_.body_margin;
+  const double hw = 0.5 * params_.body_width + params_.body_margin;
+  const Eigen::Vector2d v(-u.y(), u.x());
+  const double ex = std::abs(u.x()) * hl + std::abs(v.x()) * hw;
+  const double ey = std::abs(u.y()) * hl + std::abs(v.y()) * hw;
+  const long x0 = floorToLong(inv_cell_ * (q.x() - ex)) - kx0_, x1 = floorToLong(inv_cell_ * (q.x() + ex)) - kx0_;
+  const long y0 = floorToLong(inv_cell_ * (q.y() - ey)) - ky0_, y1 = floorToLong(inv_cell_ * (q.y() + ey)) - ky0_;
+  if (x0 < 0 || y0 < 0 || x1 >= nx_ || y1 >= ny_) return false;
+  // A cell counts when its centre is inside: an occupied voxel holds its surface
+  // anywhere within it, so its centre is the unbiased estimate of where the surface is.
+  int good = 0;
+  for (long iy = y0; iy <= y1; ++iy)
+    for (long ix = x0; ix <= x1; ++ix) {
+      const Eigen::Vector2d d = cellCentre(int(ix), int(iy)) - q;
+      if (!(std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw)) continue;
+      const SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
+      if (c.obstacle || (c.known && !c.traversable)) return false;
+      good += c.known;
+    }
+  return good > 0;
+}
+
 bool LocalView::edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const Eigen::Vector2d a2 = a.head<2>(), b2 = b.head<2>();
   const double len = (b2 - a2).norm();
   const int n = std::max(1, int(std::ceil(len / cell_)));
   const double step = stepLimit();
+  const bool turn = len < 1e-9;  // no direction: the turning circle
+  const Eigen::Vector2d u = turn ? Eigen::Vector2d(1, 0) : Eigen::Vector2d((b2 - a2) / len);
   std::optional<double> prev, first, last;
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector2d q = a2 + (b2 - a2) * (double(i) / n);
-    int ix, iy;  // one lookup for both checks (nodeValid and footprintSurface of q)
-    if (!index(q.x(), q.y(), ix, iy) || !nodeValidAt(ix, iy)) return false;
+    int ix, iy;  // one lookup for both checks (validity and footprintSurface of q)
+    if (!index(q.x(), q.y(), ix, iy) || !(turn ? nodeValidAt(ix, iy) : bodyValid(q, u))) return false;
     const std::optional<double> z = footprintSurfaceAt(ix, iy);
     if (z && prev && std::abs(*z - *prev) > step) return false;
     if (z) {
@@ -348,6 +410,11 @@ bool LocalView::edgeTraversable(const Eigen::Vector3d& a, const Eigen::Vector3d&
       if (!first) first = z;
       last = z;
     }
+  }
+  if (!turn && fine_) {  // the body swept along the edge
+    const double hl = 0.5 * params_.body_length + params_.body_margin;
+    const double hw = 0.5 * params_.body_width + params_.body_margin;
+    if (fine_(0.5 * (a2 + b2), u, 0.5 * len + hl, hw)) return false;
   }
   if (len > 0 && first && last) {
     const double tan_max = std::tan(params_.max_slope_deg * kPi / 180.0);

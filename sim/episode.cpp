@@ -291,7 +291,9 @@ class Episode {
       sum_.stages.detector += rec->detector_ms / 1000.0;
       sum_.stages.planner += rec->planner_ms / 1000.0;
     }
-    if (autonomy_.complete()) return end("complete", "no frontier left");
+    if (autonomy_.complete() || autonomy_.stuck())
+      return end(autonomy_.complete() ? "complete" : "stuck",
+                 autonomy_.endReason().empty() ? "no frontier left" : autonomy_.endReason());
     return false;
   }
 
@@ -373,6 +375,8 @@ class Episode {
     }
     s.collisions = vehicle_.collisions();
     s.goals_abandoned = autonomy_.goalsAbandoned();
+    s.frontiers_left = autonomy_.frontiersLeft();
+    s.abandoned_goals = autonomy_.abandonedGoals();
     s.safety_vetoes = autonomy_.safetyVetoes();
     s.stages.planner += autonomy_.commandSeconds();
     s.wall_time_s = secondsSince(wall0_);

@@ -64,6 +64,7 @@ struct Vehicle::Impl {
   // Geometry (ground-contact frame: origin at the bottom centre, z up).
   double wheel_r = 0.1;
   double com_h = 0.275;  // centre of mass above the ground contact
+  double chassis_bottom = 0.15;  // chassis box bottom above the ground contact
 
   // Static world mesh, kept alive for Bullet.
   std::vector<float> verts;
@@ -96,6 +97,7 @@ struct Vehicle::Impl {
     Eigen::Vector3d p;  // contact point on the body, world frame
   };
   std::vector<Contact> obstacle_contacts;
+  std::vector<Contact> step_contacts;  // wheels on the edge of a curb or step they can climb
 
   // Collision events.
   long collisions = 0;
@@ -104,11 +106,54 @@ struct Vehicle::Impl {
   double stall_time = 0.0;
 
   void classifyContacts();
+  // Centre (world) of the wheel nearest to point p.
+  Eigen::Vector3d wheelCentre(const Eigen::Vector3d& p) const;
+  // A steep contact of the wheel centred at c at point p: does the world's face there
+  // rise more than step_height above the wheel's bottom?
+  bool faceAboveStep(const Eigen::Vector3d& c, const Eigen::Vector3d& p) const;
 };
+
+Eigen::Vector3d Vehicle::Impl::wheelCentre(const Eigen::Vector3d& pt) const {
+  const btTransform& T = body->getWorldTransform();
+  const double wx = p.length / 2 - wheel_r, wy = p.width / 2 - wheel_r;
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_d = 1e300;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d c = toEigen(T * toBt({(i & 1) ? wx : -wx, (i & 2) ? wy : -wy, wheel_r - com_h}));
+    if ((c - pt).squaredNorm() < best_d) best_d = (c - pt).squaredNorm(), best = c;
+  }
+  return best;
+}
+
+bool Vehicle::Impl::faceAboveStep(const Eigen::Vector3d& centre, const Eigen::Vector3d& pt) const {
+  if (!ground) return false;
+  // A level ray step_height + 1 cm above the wheel's bottom, from the wheel's centre
+  // towards the contact: it hits a wall or a high step, and passes over a curb whose
+  // edge the wheel rolls on. Level, not in the body's plane: a body pitched on the
+  // curb's edge would aim it into the curb's top. (The contact normal is no guide: at
+  // internal edges it is snapped to the face's, horizontal on a curb's side.)
+  Eigen::Vector3d d(pt.x() - centre.x(), pt.y() - centre.y(), 0.0);
+  if (d.norm() < 1e-6) return false;  // under the wheel: ground
+  d.normalize();
+  const Eigen::Vector3d from(centre.x(), centre.y(), centre.z() - wheel_r + p.step_height + 0.01);
+  const Eigen::Vector3d to = from + d * (1.5 * wheel_r);
+  btTransform tf, tt;
+  tf.setIdentity();
+  tt.setIdentity();
+  tf.setOrigin(toBt(from));
+  tt.setOrigin(toBt(to));
+  btCollisionWorld::ClosestRayResultCallback hit(toBt(from), toBt(to));
+  btCollisionWorld::rayTestSingle(tf, tt, ground.get(), mesh_shape.get(), ground->getWorldTransform(), hit);
+  return hit.hasHit();
+}
 
 void Vehicle::Impl::classifyContacts() {
   grounded = obstacle = touching = false;
   obstacle_contacts.clear();
+  step_contacts.clear();
+  const btTransform& T = body->getWorldTransform();
+  const Eigen::Vector3d up = toEigen(T.getBasis().getColumn(2));
+  const Eigen::Vector3d origin = toEigen(T.getOrigin()) - up * com_h;  // ground contact
   const int nm = dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
     const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
@@ -121,8 +166,18 @@ void Vehicle::Impl::classifyContacts() {
       // The normal on B points towards A.
       const Eigen::Vector3d n = toEigen(pt.m_normalWorldOnB) * (body_is_a ? 1.0 : -1.0);
       if (std::abs(n.z()) < p.obstacle_normal_z) {
+        const Eigen::Vector3d at = toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+        // Below the chassis only the wheels reach; a wheel on a curb's edge climbs it.
+        if ((at - origin).dot(up) < chassis_bottom - 0.01) {
+          const Eigen::Vector3d c = wheelCentre(at);
+          if (!faceAboveStep(c, at)) {
+            grounded = true;
+            if ((c - at).norm() > 1e-6) step_contacts.push_back({(c - at).normalized(), at});
+            continue;
+          }
+        }
         obstacle = true;
-        obstacle_contacts.push_back({n, toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB())});
+        obstacle_contacts.push_back({n, at});
       } else {
         grounded = true;
       }
@@ -143,6 +198,7 @@ Vehicle::Vehicle(const TriangleMesh& mesh, const Pose& start, const VehicleParam
   check(p.obstacle_normal_z > 0 && p.obstacle_normal_z < 1, "obstacle_normal_z must be in (0, 1)");
   check(p.stall_time_s > 0 && p.collision_gap_s >= 0, "stall_time_s must be > 0 and collision_gap_s >= 0");
   check(p.max_slope_deg > 0 && p.max_slope_deg < 90, "max_slope_deg must be in (0, 90)");
+  check(p.step_height >= 0, "step_height must be >= 0");
   s.dt = 1.0 / p.physics_hz;
 
   s.config = std::make_unique<btDefaultCollisionConfiguration>();
@@ -201,6 +257,7 @@ Vehicle::Vehicle(const TriangleMesh& mesh, const Pose& start, const VehicleParam
   // Chassis bottom clears the wheels' contact by half a wheel radius more than the
   // wheels themselves, so that ramp starts and crests touch only the wheels.
   const double chassis_bottom = std::min(1.5 * s.wheel_r, 0.6 * H);
+  s.chassis_bottom = chassis_bottom;
   // Centre of mass at the chassis' mid-height: walls then push through it (no
   // pitching up against a wall); still low enough to tip only beyond ~35 deg.
   s.com_h = (chassis_bottom + H) / 2;
@@ -291,6 +348,14 @@ void Vehicle::step() {
       n.normalize();
       const double into = v_new.dot(n) + s.cmd_yaw_rate * up.cross(c.p - com).dot(n);
       if (into < 0) v_new -= into * n;
+    }
+    // A wheel on a curb's edge rolls up over it: the motion into the edge (along the
+    // edge-to-centre direction) is turned along it, up and on. Left to the solver, the
+    // push at the wheel pitched the body nose-down onto the edge at low speed (28 deg at
+    // 0.3 m/s on a 5 cm curb) and it never got up.
+    for (const Impl::Contact& c : s.step_contacts) {
+      const double into = v_new.dot(c.n);
+      if (into < 0) v_new -= into * c.n;
     }
   } else if (s.grounded) {
     // Too steep to hold: no traction, the body slides down, slowed as by friction.

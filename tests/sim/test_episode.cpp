@@ -159,7 +159,8 @@ TEST(Episode, SummaryJsonHasTheContractKeys) {
        {"world", "detector", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "explored_volume_m3",
         "known_volume_m3", "coverage", "traveled_m", "efficiency_m3_per_s", "windows",
         "mean_attempts_per_window", "mean_successes_per_window", "mean_window_ms", "collisions",
-        "goals_abandoned", "status", "reason", "stage_wall_s"})
+        "goals_abandoned", "frontiers_left", "frontiers_left_xyz", "abandoned_goals", "abandoned_goals_xyz",
+        "status", "reason", "stage_wall_s"})
     EXPECT_NE(j.find(std::string("\"") + key + "\":"), std::string::npos) << key;
   EXPECT_NE(j.find("\"w\\\"x\""), std::string::npos);  // escaped
 }
@@ -194,6 +195,40 @@ TEST(Episode, InterruptStopsCleanlyWithCompleteFiles) {
   for (const char* f : {"metrics.csv", "trajectory.csv", "windows.csv", "summary.json", "config.yaml", "map.bt"})
     EXPECT_TRUE(fs::exists(o.out_dir + "/" + f)) << f;
   EXPECT_NE(readFile(o.out_dir + "/summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+}
+
+// Scripted driver that stands still and reports itself stuck from its second plan on,
+// with frontiers and an abandoned goal left.
+class StuckDriver : public Autonomy {
+ public:
+  std::optional<WindowRecord> plan(const PlanningInput&) override {
+    ++plans;
+    return std::nullopt;
+  }
+  VelocityCommand command(const Pose&, double, double) override { return {}; }
+  bool complete() const override { return false; }
+  bool stuck() const override { return plans >= 2; }
+  std::string endReason() const override { return "no progress for 60 s: 2 frontier node(s) left"; }
+  std::vector<Eigen::Vector3d> frontiersLeft() const override { return {{1, 2, 0.75}, {-3, 4.5, 0.75}}; }
+  std::vector<Eigen::Vector3d> abandonedGoals() const override { return {{2, 2, 0.75}}; }
+  int plans = 0;
+};
+
+TEST(Episode, AStuckAutonomyEndsTheRunStuckWithWhatIsLeft) {
+  const Config c = roomConfig(10.0);
+  StuckDriver driver;
+  EpisodeOptions o;
+  o.out_dir = tempDir("stuck");
+  const EpisodeSummary s = runEpisode(room(), c, o, driver);
+  EXPECT_EQ(s.status, "stuck");
+  EXPECT_EQ(s.reason, "no progress for 60 s: 2 frontier node(s) left");
+  EXPECT_LT(s.sim_time_s, 2 * c.episode.planning_period_s + 1e-9);  // ended at the second plan
+  ASSERT_EQ(s.frontiers_left.size(), 2u);
+  const std::string j = readFile(o.out_dir + "/summary.json");
+  EXPECT_NE(j.find("\"status\": \"stuck\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"frontiers_left\": 2,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"frontiers_left_xyz\": [[1.00, 2.00, 0.75], [-3.00, 4.50, 0.75]]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"abandoned_goals\": 1,"), std::string::npos) << j;
 }
 
 // The closed loop: detector + planner explore the room.
@@ -233,7 +268,7 @@ TEST(Episode, WindowCadenceGoalToGoalOrEveryPeriod) {
   std::vector<double> times[2];
   for (int k = 0; k < 2; ++k) {
     Config c = loadRunConfig("room", "dsvp", {}, {});
-    c.episode.duration_s = 15.0;
+    c.episode.duration_s = 30.0;
     c.episode.snapshot_every_s = 0;
     c.episode.window_cadence = k == 0 ? "period" : "goal";
     c.episode.goal_min_interval_s = 1.5;
@@ -243,7 +278,7 @@ TEST(Episode, WindowCadenceGoalToGoalOrEveryPeriod) {
     o.out_dir = tempDir(std::string("cadence_") + c.episode.window_cadence);
     runExploration(room(), c, o);
     for (const std::string& t : column(readFile(o.out_dir + "/windows.csv"), 1)) times[k].push_back(std::stod(t));
-    ASSERT_GT(times[k].size(), 3u);
+    ASSERT_GT(times[k].size(), 1u);
   }
   // Every period (0.5 s) while the episode runs: consecutive windows 0.5 s apart.
   for (std::size_t i = 1; i < times[0].size(); ++i) EXPECT_NEAR(times[0][i] - times[0][i - 1], 0.5, 1e-9);

@@ -139,6 +139,20 @@ TEST(Vehicle, ClimbsFifteenDegreeRampOntoSlab) {
   EXPECT_EQ(v.collisions(), 0);
 }
 
+TEST(Vehicle, ClimbsTwentyDegreeRampOntoSlab) {
+  // The steepest ramps and hills of the worlds (decks: 19 deg, hillside: 20 deg).
+  const double h = 3.0;
+  Pose start;
+  start.position = {-2, 0, 0};
+  Vehicle v(rampWorld(h, 20.0), start, VehicleParams{});
+  settle(v);
+  run(v, 1.5, 0.0, 14.0);
+  const Pose p = v.pose();
+  EXPECT_GT(p.position.x(), 2.0 + h / std::tan(20.0 * kDeg) + 1.0);
+  EXPECT_NEAR(p.position.z(), h, 0.02);
+  EXPECT_EQ(v.collisions(), 0);
+}
+
 TEST(Vehicle, HoldsStillOnRamp) {
   // Parked mid-ramp with no command it neither slides nor tips.
   Pose start;
@@ -212,6 +226,52 @@ TEST(Vehicle, HardStopAgainstLowObstacleCounts) {
   Vehicle v(m, Pose{}, VehicleParams{});
   settle(v);
   run(v, 2.0, 0.0, 5.0);
+  EXPECT_LT(v.pose().position.x() + 0.3, 4.02);
+  EXPECT_GE(v.collisions(), 1);
+}
+
+TEST(Vehicle, DrivesOverAFiveCentimetreCurbWithoutACollision) {
+  // A 5 cm curb (below step_height 0.10 m), 2 m deep: up, across and down again.
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -5, 0}, {6.0f, 5, 0.05f});
+  Vehicle v(m, Pose{}, VehicleParams{});
+  settle(v);
+  double top = -1;
+  v.setCommand(1.0, 0.0);
+  for (int i = 0; i < 2000 && v.pose().position.x() < 9.0; ++i) {
+    v.step();
+    if (std::abs(v.pose().position.x() - 5.0) < 0.5) top = std::max(top, v.pose().position.z());
+  }
+  EXPECT_GT(v.pose().position.x(), 9.0);  // it got across in 10 s at 1 m/s
+  EXPECT_NEAR(top, 0.05, 0.01);            // on the curb in between
+  EXPECT_NEAR(v.pose().position.z(), 0.0, 0.01);
+  EXPECT_EQ(v.collisions(), 0);
+}
+
+TEST(Vehicle, DrivesOverAFiveCentimetreCurbSlowlyAndAtAnAngle) {
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -10, 0}, {12.0f, 10, 0.05f});
+  for (const double yaw_deg : {0.0, 45.0}) {
+    for (const double speed : {0.3, 2.0}) {
+      Pose start;
+      start.yaw = yaw_deg * kDeg;
+      Vehicle v(m, start, VehicleParams{});
+      settle(v);
+      run(v, speed, 0.0, 6.0 / speed + 2.0);
+      EXPECT_NEAR(v.pose().position.z(), 0.05, 0.01) << yaw_deg << " " << speed;  // up on the curb
+      EXPECT_EQ(v.collisions(), 0) << yaw_deg << " " << speed;
+    }
+  }
+}
+
+TEST(Vehicle, AFifteenCentimetreStepStopsTheVehicleAndCounts) {
+  // A step of 0.15 m (above step_height, below the chassis bottom of 0.15 m): the
+  // wheels are stopped by a face higher than the step height.
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -5, 0}, {6.0f, 5, 0.15f});
+  Vehicle v(m, Pose{}, VehicleParams{});
+  settle(v);
+  run(v, 1.0, 0.0, 8.0);
   EXPECT_LT(v.pose().position.x() + 0.3, 4.02);
   EXPECT_GE(v.collisions(), 1);
 }
@@ -345,7 +405,7 @@ TEST(Vehicle, Deterministic) {
 }
 
 TEST(Vehicle, CannotClimbBeyondMaxSlope) {
-  // A 30 deg ramp is beyond max_slope_deg (20): no traction, it does not get up.
+  // A 30 deg ramp is beyond max_slope_deg (25): no traction, it does not get up.
   Pose start;
   start.position = {-2, 0, 0};
   Vehicle v(rampWorld(2.0, 30.0), start, VehicleParams{});
