@@ -9,36 +9,54 @@
 # deterministic: a run that collides fails every time until the vehicle,
 # terrain check or follower is fixed.
 set(SMOKE_DURATION 120)
-set(SMOKE_MIN_corridor_ada 1454)  # measured: 2078 m^3
-set(SMOKE_MIN_corridor_dsvp 2266)  # measured: 3238 m^3
-set(SMOKE_MIN_forest_ada 7344)  # measured: 10492 m^3
-set(SMOKE_MIN_forest_dsvp 7386)  # measured: 10552 m^3
-set(SMOKE_MIN_garage_ada 5508)  # measured: 7869 m^3
-set(SMOKE_MIN_garage_dsvp 6908)  # measured: 9870 m^3
-# The worlds of issue 13 (0.8-0.9 m doors, 19-20 deg slopes, 5 cm curbs), measured with
-# their first version (seed 1, 120 s; the office runs end 'complete' at about 26 m of
-# travel: with terrain.body_margin 0.15 no edge passes its doors, so no frontier lies
-# in a room):
-set(SMOKE_MIN_office_ada 422)  # measured: 603 m^3
-set(SMOKE_MIN_office_dsvp 413)  # measured: 590 m^3
-set(SMOKE_MIN_decks_ada 1731)  # measured: 2474 m^3
-set(SMOKE_MIN_decks_dsvp 2061)  # measured: 2945 m^3
-set(SMOKE_MIN_hillside_ada 1180)  # measured: 1686 m^3
-set(SMOKE_MIN_hillside_dsvp 1108)  # measured: 1584 m^3
+# Measured with the faithful detectors (Alg. 3's stop rule, DSVP's box edge check,
+# frontier-voxel bias, pruned graph and goal-to-goal cadence) and the body-shaped
+# edge checks, seed 1, 120 s; floors at 70%.
+set(SMOKE_MIN_corridor_ada 1403)  # measured: 2004 m^3
+set(SMOKE_MIN_corridor_dsvp 1735)  # measured: 2478 m^3
+set(SMOKE_MIN_forest_ada 6924)  # measured: 9891 m^3
+set(SMOKE_MIN_forest_dsvp 7408)  # measured: 10583 m^3
+set(SMOKE_MIN_garage_ada 5327)  # measured: 7610 m^3
+set(SMOKE_MIN_garage_dsvp 6787)  # measured: 9696 m^3
+# The worlds of issue 13 (0.8-0.9 m doors, 19-20 deg slopes, 5 cm curbs). In the office
+# no edge passes the 0.8-0.9 m doors with terrain.body_margin 0.15 (README, known
+# limits): Ada ends 'complete' at 26 s, DSVP 'stuck' at 102 s, both in the start hall;
+# there 'stuck' is the honest end and is accepted.
+set(SMOKE_MIN_office_ada 98)  # measured: 140 m^3
+set(SMOKE_MIN_office_dsvp 324)  # measured: 463 m^3
+set(SMOKE_ALLOW_STUCK_office ON)
+set(SMOKE_MIN_decks_ada 2031)  # measured: 2901 m^3
+set(SMOKE_MIN_decks_dsvp 1946)  # measured: 2780 m^3
+set(SMOKE_MIN_hillside_ada 1127)  # measured: 1610 m^3
+set(SMOKE_MIN_hillside_dsvp 1051)  # measured: 1501 m^3
+# The two ablations in one world.
+set(SMOKE_MIN_corridor_ada-window 1780)  # measured: 2543 m^3
+set(SMOKE_MIN_corridor_ada-sampling 2098)  # measured: 2997 m^3
+
+function(smoke_run world detector)
+  set(name smoke.${world}.${detector})
+  set(allow_stuck OFF)
+  if(SMOKE_ALLOW_STUCK_${world})
+    set(allow_stuck ON)
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DEXPLORE=$<TARGET_FILE:explore_cli>
+      -DWORLD=${world} -DDETECTOR=${detector} -DSEED=1 -DDURATION=${SMOKE_DURATION}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/${world}_${detector}
+      -DMIN_VOLUME=${SMOKE_MIN_${world}_${detector}}
+      -DALLOW_STUCK=${allow_stuck}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS smoke)
+endfunction()
 
 foreach(world corridor forest garage office decks hillside)
   foreach(detector ada dsvp)
-    set(name smoke.${world}.${detector})
-    add_test(NAME ${name}
-      COMMAND ${CMAKE_COMMAND}
-        -DEXPLORE=$<TARGET_FILE:explore_cli>
-        -DWORLD=${world} -DDETECTOR=${detector} -DSEED=1 -DDURATION=${SMOKE_DURATION}
-        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/${world}_${detector}
-        -DMIN_VOLUME=${SMOKE_MIN_${world}_${detector}}
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
-    set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS smoke)
+    smoke_run(${world} ${detector})
   endforeach()
 endforeach()
+smoke_run(corridor ada-window)
+smoke_run(corridor ada-sampling)
 
 add_test(NAME smoke.cli
   COMMAND ${CMAKE_COMMAND}

@@ -33,7 +33,8 @@ message(STATUS "${WORLD}/${DETECTOR}: status ${status}, explored ${volume} m3 (f
                "traveled ${traveled} m, ${windows} windows, ${collisions} collisions, RTF ${rtf}")
 
 set(failures "")
-if(NOT (status STREQUAL "timeout" OR status STREQUAL "complete"))  # stuck fails a smoke run
+if(NOT (status STREQUAL "timeout" OR status STREQUAL "complete" OR (ALLOW_STUCK AND status STREQUAL "stuck")))
+  # stuck fails a smoke run, except in a world whose known limit it is (ALLOW_STUCK)
   string(APPEND failures "status is '${status}' (${reason}); ")
 endif()
 if(NOT collisions EQUAL 0)
