@@ -5,7 +5,8 @@
 // state from sacct, or `scontrol show job` where there is no accounting.
 //
 // Files under BENCH/slurm/: job.sh (array task i runs line i+1 of a task list),
-// tasks-K.txt (the task list of the K-th submission), jobs.txt (one line per
+// tasks-K.txt (the task list of the K-th submission), keys-K/RUN.txt (the run keys
+// of its runs, copied into each run that ends well), jobs.txt (one line per
 // submission: job id and task list), exit/JOB_TASK (each task's exit code, written
 // by the job script). Slurm's own output of a task goes to BENCH/logs/slurm-JOB_TASK.log,
 // the run's output to BENCH/logs/RUN.log as with the local backend.
@@ -29,6 +30,7 @@ struct SlurmRun {
   std::string name;
   std::filesystem::path dir, log;
   std::vector<std::string> argv;  // the `explore run` command
+  std::string key;                // its run_key.txt: the job script puts it into the run once it is complete
 };
 
 struct SlurmResult {
@@ -37,7 +39,7 @@ struct SlurmResult {
   int failed = 0;            // tasks that ended without a complete run
 };
 
-// Runs `todo` (the runs not yet complete) through Slurm from the bench directory
+// Runs `todo` (the runs not yet complete with their key) through Slurm from the bench directory
 // `bench`. When an array an earlier call submitted for this bench is still active,
 // it is waited for instead (nothing is submitted twice); its tasks that failed
 // are submitted again by the next call. Throws std::runtime_error (one line) when

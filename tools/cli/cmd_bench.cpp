@@ -1,11 +1,13 @@
 // explore bench: every world x detector x seed as its own `explore run` process,
-// J at a time, resumable (complete runs are kept), then Table I and the curves.
+// J at a time, resumable (complete runs of the same key are kept), then Table I and the curves.
 #include "sim/bench_table.hpp"
 #include "sim/paper_table.hpp"
 #include "sim/config.hpp"
 #include "sim/episode.hpp"
 #include "tools/cli/bench_slurm.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/run_key.hpp"
+#include "tools/cli/version.hpp"
 
 #include <sys/wait.h>
 #include <fcntl.h>
@@ -14,11 +16,13 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -39,6 +43,7 @@ struct BenchOptions {
   std::string config;
   std::vector<std::string> sets;
   bool no_plots = false;
+  bool force = false;  // redo complete runs whose key differs (else they are an error)
   std::string backend = "local";
   SlurmOptions slurm;
 };
@@ -47,7 +52,30 @@ struct Job {
   std::string world, detector, name;
   int seed = 0;
   fs::path dir, log;
+  std::string key;       // run_key.txt as this call would write it
+  double duration = 0;   // the effective episode.duration_s
 };
+
+// As `explore run` writes a number into a --set: exact, so the key matches the run's config.
+std::string number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("bench: cannot read " + p.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("bench: cannot write " + p.string());
+}
 
 volatile std::sig_atomic_t g_interrupted = 0;
 void onSignal(int) { g_interrupted = 1; }
@@ -80,11 +108,7 @@ std::vector<std::string> runArgs(const std::string& exe, const Job& j, const Ben
   std::vector<std::string> a = {exe, "run", "--world", j.world, "--detector", j.detector,
                                 "--seed", std::to_string(j.seed), "--out", j.dir.string(),
                                 "--snapshot-every", "0", "--quiet"};
-  if (o.duration >= 0) {
-    std::ostringstream d;
-    d << o.duration;
-    a.insert(a.end(), {"--duration", d.str()});
-  }
+  if (o.duration >= 0) a.insert(a.end(), {"--duration", number(o.duration)});
   if (!o.config.empty()) a.insert(a.end(), {"--config", o.config});
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
   if (fs::exists(j.dir)) a.push_back("--force");  // a stopped, incomplete run is redone
@@ -140,20 +164,60 @@ int runBench(const BenchOptions& o) {
   fs::create_directories(out / "runs");
   fs::create_directories(out / "logs");
 
+  // The key of every run: the effective config as `explore run` will build it
+  // (the same layers, the flags appended as its --set), the world and the version.
+  // A bad world or config stops here, before any run, with the config's message.
+  std::vector<std::string> run_sets = o.sets;
+  if (o.duration >= 0) run_sets.push_back("episode.duration_s=" + number(o.duration));
+  run_sets.push_back("episode.snapshot_every_s=0");  // runArgs' --snapshot-every 0
+  const std::vector<std::string> run_configs =
+      o.config.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.config};
   std::vector<Job> all;
-  for (const auto& w : worlds)
+  for (const auto& w : worlds) {
+    World world;
+    std::string world_text;
+    std::map<std::string, Config> configs;
+    try {
+      world = loadWorld(w);
+      world_text = readText(resolveWorldPath(w));
+      for (const auto& d : detectors) configs[d] = loadRunConfig(world.name, d, run_configs, run_sets);
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      throw std::runtime_error(what.rfind("bench: ", 0) == 0 ? what : "bench: " + what);
+    }
     for (const auto& d : detectors)
       for (int s = o.first_seed; s < o.first_seed + o.seeds; ++s) {
-        Job j{w, d, worldTag(w) + "-" + d + "-seed" + std::to_string(s), s, {}, {}};
+        Job j{w, d, worldTag(w) + "-" + d + "-seed" + std::to_string(s), s, {}, {}, {}, 0.0};
         j.dir = out / "runs" / j.name;
         j.log = out / "logs" / (j.name + ".log");
+        j.key = runKeyText(programVersion(), world, world_text, d, static_cast<std::uint64_t>(s), configs[d]);
+        j.duration = configs[d].episode.duration_s;
         all.push_back(j);
       }
+  }
+  // Reused: complete with the same key. Made otherwise: an error, so that no
+  // run is silently replaced (nor silently reused), unless --force redoes them.
   std::vector<Job> todo;
-  for (const auto& j : all)
-    if (!runComplete(j.dir.string())) todo.push_back(j);
+  std::vector<std::string> stale;
+  for (const auto& j : all) {
+    if (!runComplete(j.dir.string())) {
+      todo.push_back(j);
+      continue;
+    }
+    const std::string why = runKeyMismatch(j.dir.string(), j.key);
+    if (why.empty()) continue;
+    stale.push_back(j.name + ": " + why);
+    todo.push_back(j);
+  }
+  if (!stale.empty() && !o.force)
+    throw std::runtime_error("bench: " + std::to_string(stale.size()) + " complete run" +
+                             (stale.size() == 1 ? " in " : "s in ") + (out / "runs").string() +
+                             (stale.size() == 1 ? " was" : " were") + " made with another config or version (" +
+                             stale.front() + "); use another --out, or --force to run " +
+                             (stale.size() == 1 ? "it" : "them") + " again");
   std::cout << "bench: " << all.size() << " runs, " << all.size() - todo.size()
             << " already complete, " << todo.size() << " to run";
+  if (!stale.empty()) std::cout << " (" << stale.size() << " of them again: --force, made otherwise)";
   if (slurm)
     std::cout << " on Slurm\n";
   else
@@ -174,7 +238,7 @@ int runBench(const BenchOptions& o) {
       auto argv = runArgs(exe, j, abs);
       // A task may start after an earlier attempt left files (a requeue after a node failure).
       if (argv.back() != "--force") argv.push_back("--force");
-      runs.push_back({j.name, j.dir, j.log, argv});
+      runs.push_back({j.name, j.dir, j.log, argv, j.key});
     }
     const SlurmResult r = runOnSlurm(out, runs, o.slurm, g_interrupted);
     if (!r.collected) {  // submitted, or still running: the tables come with the collection
@@ -205,6 +269,7 @@ int runBench(const BenchOptions& o) {
     ++done;
     const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     const bool ok = rc == 0 && runComplete(j.dir.string());
+    if (ok) writeText(j.dir / kRunKeyFile, j.key);  // only a complete run gets a key
     if (!ok) ++failed;
     std::cout << "bench: [" << done << "/" << todo.size() << "] " << j.name
               << (ok ? " done" : " FAILED") << " (exit " << rc << ", " << static_cast<int>(secs)
@@ -217,15 +282,26 @@ int runBench(const BenchOptions& o) {
 
   std::vector<RunSummary> summaries;
   std::vector<std::string> complete_dirs;
+  std::ostringstream run_list;  // this call's tabled runs, one name a line (read by `explore report`)
   // The world name the summaries use, per world tag: a world file's own name may
   // differ from its stem. The runs asked for are counted under it.
   std::map<std::string, std::string> world_name;
-  for (const auto& j : all)
-    if (runComplete(j.dir.string())) {
+  std::set<std::string> durations;
+  std::string keys;
+  for (const auto& j : all) {
+    keys += runKeyHash(j.key) + "\n";
+    durations.insert(number(j.duration));
+    // Only this call's runs: complete, and made with this key.
+    if (runComplete(j.dir.string()) && runKeyMismatch(j.dir.string(), j.key).empty()) {
       summaries.push_back(readSummaryJson((j.dir / "summary.json").string()));
       complete_dirs.push_back(j.dir.string());
+      run_list << j.name << "\n";
       world_name[worldTag(j.world)] = summaries.back().str("world");
     }
+  }
+  // One name for this call's set of runs: a rerun of the same command (a resume)
+  // writes the same tables/KEY/, another config or version a new one.
+  const std::string bench_key = fnv1a64Hex(keys);
   std::vector<std::string> order;
   for (const auto& w : worlds) order.push_back(worldTag(w));
   PlannedRuns planned;
@@ -236,20 +312,35 @@ int runBench(const BenchOptions& o) {
   const BenchTable table = makeBenchTable(summaries, order, planned);
   std::ostringstream md;
   md << "# explore bench\n\nworlds " << o.worlds << "; detectors " << o.detectors << "; seeds "
-     << o.first_seed << ".." << o.first_seed + o.seeds - 1;
-  if (o.duration >= 0) md << "; duration " << o.duration << " s";
+     << o.first_seed << ".." << o.first_seed + o.seeds - 1 << "; duration ";
+  // The runs' own episode.duration_s (a world's config may set it), not the flag.
+  for (auto it = durations.begin(); it != durations.end(); ++it)
+    md << (it == durations.begin() ? "" : ", ") << *it;
+  md << " s";
+  if (!o.config.empty()) md << "; --config " << o.config;
   for (const auto& s : o.sets) md << "; --set " << s;
-  md << "\n" << summaries.size() << " of " << all.size()
+  md << "\nexplore " << programVersion() << "; bench key " << bench_key << " (this table is kept as tables/"
+     << bench_key << "/table.md)\n"
+     << summaries.size() << " of " << all.size()
      << " runs complete. Mean +- sample std over seeds; window duration is wall-clock.\n\n"
      << tableMarkdown(table);
-  std::ofstream(out / "table.md") << md.str();
-  std::ofstream(out / "table.csv") << tableCsv(table);
   // Beside table.md: the same runs against the paper's Table I.
   const std::vector<PaperRow> paper = readPaperTable(sourceRoot() + "/tools/data/paper_table1.csv");
-  std::ofstream(out / "comparison.md") << "# explore bench beside the paper's Table I\n\n"
-                                       << paperComparisonMarkdown(summaries, paper, order);
+  const std::string comparison =
+      "# explore bench beside the paper's Table I\n\n" + paperComparisonMarkdown(summaries, paper, order);
+  // The latest call's tables at the top, every call's kept under tables/ (a bench
+  // of other detectors or settings in the same directory does not lose them).
+  const fs::path kept = out / "tables" / bench_key;
+  fs::create_directories(kept);
+  for (const fs::path& dir : {out, kept}) {
+    writeText(dir / "table.md", md.str());
+    writeText(dir / "table.csv", tableCsv(table));
+    writeText(dir / "comparison.md", comparison);
+    writeText(dir / "runs.txt", run_list.str());
+  }
   std::cout << "\n" << md.str() << "\nbench: wrote " << (out / "table.md").string() << ", "
-            << (out / "table.csv").string() << " and " << (out / "comparison.md").string() << "\n";
+            << (out / "table.csv").string() << " and " << (out / "comparison.md").string() << " (kept in "
+            << kept.string() << ")\n";
 
   if (!o.no_plots && !complete_dirs.empty() && !g_interrupted) {
     const fs::path plot = fs::path(sourceRoot()) / "tools" / "plot";
@@ -284,6 +375,8 @@ void addBench(CLI::App& app, int& rc) {
   cmd->add_option("--config", opt->config, "config file passed to every run");
   cmd->add_option("--set", opt->sets, "key=value passed to every run (repeatable)");
   cmd->add_flag("--no-plots", opt->no_plots, "do not call tools/plot");
+  cmd->add_flag("--force", opt->force,
+                "run again the complete runs made with another config or version (else an error)");
   cmd->add_option("--backend", opt->backend,
                   "local: processes on this machine; slurm: one Slurm job array (the bench "
                   "directory must be on a filesystem the nodes share)")
