@@ -34,3 +34,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/slurm/CMakeLists.txt)
   add_subdirectory(slurm)
 endif()
+
+# explore report's page in headless Chromium (label browser).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
+  add_subdirectory(report)
+endif()

@@ -10,10 +10,12 @@ EXPLORE_BUILD="${EXPLORE_BUILD_DIR:-$EXPLORE_ROOT/build}"
 EXPLORE_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev liboctomap-dev octomap-tools libembree-dev libbullet-dev
-  libyaml-cpp-dev libosmesa6-dev libnanoflann-dev libcli11-dev libspdlog-dev
+  libyaml-cpp-dev libosmesa6-dev libnanoflann-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libassimp-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy ffmpeg
 )
+# Installed by tools/test only: the browser of the report.browser test (skipped without it).
+EXPLORE_TEST_PACKAGES=(chromium)
 
 explore_log() { echo "[explore] $*" >&2; }
 

@@ -105,9 +105,10 @@ std::string selfExe() {
 }
 
 std::vector<std::string> runArgs(const std::string& exe, const Job& j, const BenchOptions& o) {
+  // One snapshot period of the whole run: only the final snapshots (for `explore report`).
   std::vector<std::string> a = {exe, "run", "--world", j.world, "--detector", j.detector,
                                 "--seed", std::to_string(j.seed), "--out", j.dir.string(),
-                                "--snapshot-every", "0", "--quiet"};
+                                "--snapshot-every", number(j.duration), "--quiet"};
   if (o.duration >= 0) a.insert(a.end(), {"--duration", number(o.duration)});
   if (!o.config.empty()) a.insert(a.end(), {"--config", o.config});
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
@@ -169,7 +170,6 @@ int runBench(const BenchOptions& o) {
   // A bad world or config stops here, before any run, with the config's message.
   std::vector<std::string> run_sets = o.sets;
   if (o.duration >= 0) run_sets.push_back("episode.duration_s=" + number(o.duration));
-  run_sets.push_back("episode.snapshot_every_s=0");  // runArgs' --snapshot-every 0
   const std::vector<std::string> run_configs =
       o.config.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.config};
   std::vector<Job> all;
@@ -180,7 +180,13 @@ int runBench(const BenchOptions& o) {
     try {
       world = loadWorld(w);
       world_text = readText(resolveWorldPath(w));
-      for (const auto& d : detectors) configs[d] = loadRunConfig(world.name, d, run_configs, run_sets);
+      for (const auto& d : detectors) {
+        // runArgs' --snapshot-every is the run's duration, which the config gives.
+        std::vector<std::string> sets = run_sets;
+        sets.push_back("episode.snapshot_every_s=" +
+                       number(loadRunConfig(world.name, d, run_configs, run_sets).episode.duration_s));
+        configs[d] = loadRunConfig(world.name, d, run_configs, sets);
+      }
     } catch (const std::runtime_error& e) {
       const std::string what = e.what();
       throw std::runtime_error(what.rfind("bench: ", 0) == 0 ? what : "bench: " + what);

@@ -9,5 +9,6 @@ void addWorldInfo(CLI::App& app, int& rc);
 void addRun(CLI::App& app, int& rc);
 void addBench(CLI::App& app, int& rc);
 void addTimelapse(CLI::App& app, int& rc);
+void addReport(CLI::App& app, int& rc);
 
 }  // namespace explore::cli

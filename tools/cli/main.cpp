@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   explore::cli::addRun(app, rc);
   explore::cli::addBench(app, rc);
   explore::cli::addTimelapse(app, rc);
+  explore::cli::addReport(app, rc);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
