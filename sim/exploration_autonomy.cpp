@@ -7,6 +7,7 @@
 #include "planner/obstacle_grid.hpp"
 #include "planner/safety_filter.hpp"
 #include "sim/episode.hpp"
+#include "sim/render.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -89,6 +90,9 @@ class ExplorationAutonomy : public Autonomy {
 
   bool complete() const override { return planner_.status() == PlannerStatus::Complete; }
   long goalsAbandoned() const override { return planner_.goalsAbandoned(); }
+  std::optional<Eigen::Vector3d> goal() const {
+    return planner_.hasGoal() ? std::optional<Eigen::Vector3d>(planner_.goal()) : std::nullopt;
+  }
   long safetyVetoes() const override { return safety_.stats().vetoed; }
   const WindowResult* lastWindow() const override { return has_window_ ? &window_ : nullptr; }
   double commandSeconds() const override { return command_s_; }
@@ -118,6 +122,26 @@ class ExplorationAutonomy : public Autonomy {
   WindowResult window_;
   bool has_window_ = false;
   double command_s_ = 0;
+};
+
+// What the loop's snapshot data leaves out, added before drawing: the planner's
+// goal, and the run's duration as the end of the first-seen colour scale (the same
+// in every frame, so that a time-lapse's colours agree).
+class SnapshotExtras : public Renderer {
+ public:
+  SnapshotExtras(std::unique_ptr<Renderer> inner, const ExplorationAutonomy* autonomy, double duration_s)
+      : inner_(std::move(inner)), autonomy_(autonomy), duration_s_(duration_s) {}
+  Image render(const SnapshotData& data, ViewKind view) override {
+    SnapshotData d = data;
+    if (autonomy_) d.goal = autonomy_->goal();
+    d.first_seen_max_s = std::max(duration_s_, data.time_s);
+    return inner_->render(d, view);
+  }
+
+ private:
+  std::unique_ptr<Renderer> inner_;
+  const ExplorationAutonomy* autonomy_;
+  double duration_s_;
 };
 
 }  // namespace
@@ -162,7 +186,10 @@ EpisodeSummary runExploration(const World& world, const Config& config, const Ep
   bounds.max = world.bounds.max().head<2>();
   auto autonomy = makeExplorationAutonomy(config, options.detector, options.seed, bounds);
   std::unique_ptr<Renderer> renderer;
-  if (config.episode.snapshot_every_s > 0) renderer = makeOsmesaRenderer(world, config.render);
+  if (config.episode.snapshot_every_s > 0)
+    renderer = std::make_unique<SnapshotExtras>(makeOsmesaRenderer(world, config.render),
+                                                dynamic_cast<const ExplorationAutonomy*>(autonomy.get()),
+                                                config.episode.duration_s);
   return runEpisode(world, config, options, *autonomy, renderer.get());
 }
 

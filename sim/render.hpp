@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct SnapshotData {
   std::vector<float> explored_first_seen_s;    // per explored voxel: sim time first seen
   const WindowResult* window = nullptr;        // current RRT tree, frontiers, sliding window
   double explored_volume_m3 = 0.0;
+  std::optional<Eigen::Vector3d> goal;         // the planner's current goal, if it has one
+  // End of the "first seen" colour scale: the run's duration, so that every frame of a
+  // time-lapse uses the same colours. 0: this snapshot's own time.
+  double first_seen_max_s = 0.0;
 };
 
 enum class ViewKind { TopDown, Oblique };

@@ -56,6 +56,7 @@ class OsmesaRenderer final : public Renderer {
       }
     }
     render::drawHeader(img, data, view);
+    if (cam.orthographic) render::drawScaleBar(img, cam);
     return img;
   }
 

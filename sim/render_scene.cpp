@@ -100,7 +100,7 @@ void drawVoxels(const SnapshotData& data, ViewKind view, double voxel) {
     zlo = std::min(zlo, v.z());
     zhi = std::max(zhi, v.z());
   }
-  const double t_span = std::max(data.time_s, 1e-6);
+  const double t_span = data.first_seen_max_s > 0 ? data.first_seen_max_s : std::max(data.time_s, 1e-6);
   const float h = static_cast<float>(voxel / 2.0);
   const bool top_only = view == ViewKind::TopDown;
   std::vector<float> xyz;
@@ -166,6 +166,21 @@ void drawFrontiers(const WindowResult& w, int image_w) {
       glVertex3d(p.x(), p.y(), p.z());
       glEnd();
     }
+  }
+}
+
+// The goal: a cyan diamond with a black outline, larger than the best frontier's square.
+void drawGoal(const Eigen::Vector3d& g, const Camera& cam) {
+  const double m = cam.metresPerPixel(g);
+  for (int pass = 0; pass < 2; ++pass) {
+    const double r = (pass == 0 ? 11.0 : 8.0) * m * std::max(1.0, cam.image_w / 512.0);
+    color(pass == 0 ? colors::kRobotOutline : colors::kGoal);
+    glBegin(GL_QUADS);
+    glVertex3d(g.x() + r, g.y(), g.z() + 0.1);
+    glVertex3d(g.x(), g.y() + r, g.z() + 0.1);
+    glVertex3d(g.x() - r, g.y(), g.z() + 0.1);
+    glVertex3d(g.x(), g.y() - r, g.z() + 0.1);
+    glEnd();
   }
 }
 
@@ -250,10 +265,37 @@ Rgb explorationColor(double t) {
   return c;
 }
 
+namespace {
+
+// The legend's swatch labels, in order, and the colour bar's widest text; the header's
+// layout and its height both come from them, so that the text always fits the band.
+const char* const kLegend[] = {"robot", "trajectory", "RRT tree", "frontier", "goal", "window"};
+constexpr const char* kBarLabel = "explored, first seen: 0 s";
+constexpr const char* kBarWidestEnd = "99999 s";
+
+// Lines the legend and the colour bar take at this width (items wrap at `right`).
+int legendLines(int width, int s) {
+  const int pad = 4 * s, right = width - pad, sw = 8 * s;
+  int x = pad, lines = 1;
+  auto room = [&](int w) {
+    if (x > pad && x + w > right) {
+      x = pad;
+      ++lines;
+    }
+    x += w;
+  };
+  for (const char* label : kLegend) room(sw + 2 * s + textWidth(label, s) + 6 * s);
+  room(textWidth(kBarLabel, s) + 6 * s + 60 * s + textWidth(kBarWidestEnd, s));
+  return lines;
+}
+
+}  // namespace
+
 int headerHeight(int width, int height) {
   const int s = textScale(width, height);
-  return std::min(height / 3, 52 * s);
+  return std::min(height / 3, 8 * s + 12 * s * (2 + legendLines(width, s)));
 }
+
 
 std::optional<Eigen::Vector2d> Camera::toPixel(const Eigen::Vector3d& p) const {
   const Eigen::Vector4d clip = projection * view * p.homogeneous();
@@ -424,6 +466,7 @@ void GlScene::draw(const SnapshotData& data, ViewKind view, const Camera& cam) c
   if (data.window) drawWindow(data.window->window, robot_z + 0.05);
   drawTrajectory(data.trajectory);
   if (data.window) drawFrontiers(*data.window, cam.image_w);
+  if (data.goal) drawGoal(*data.goal, cam);
   drawRobot(data.robot, cam, view);
 }
 
@@ -476,18 +519,26 @@ int drawText(Image& img, int x, int y, const std::string& text, const Rgb& c, in
   return x + textWidth(text, scale);
 }
 
+std::string fitText(const std::string& text, int scale, int max_width) {
+  if (textWidth(text, scale) <= max_width) return text;
+  std::string t = text;
+  while (!t.empty() && textWidth(t + "...", scale) > max_width) t.pop_back();
+  return t.empty() ? "" : t + "...";
+}
+
 void drawHeader(Image& img, const SnapshotData& data, ViewKind view) {
   const int s = textScale(img.width, img.height);
   const int hh = headerHeight(img.width, img.height);
   fillRect(img, 0, 0, img.width, hh, colors::kHeader);
   fillRect(img, 0, hh - s, img.width, hh, {160, 160, 160});
-  const int pad = 3 * s;
+  const int pad = 4 * s;
+  const int right = img.width - pad;  // nothing is drawn beyond this
   const int line = 12 * s;
   char buf[256];
 
   std::string title = data.title.empty() ? "snapshot" : data.title;
   title += view == ViewKind::TopDown ? "   [top-down]" : "   [oblique]";
-  const int title_end = drawText(img, pad, pad, title, colors::kText, s);
+  const int title_end = drawText(img, pad, pad, fitText(title, s, right - pad), colors::kText, s);
 
   double traveled = 0.0;
   for (std::size_t i = 1; i < data.trajectory.size(); ++i)
@@ -500,40 +551,73 @@ void drawHeader(Image& img, const SnapshotData& data, ViewKind view) {
                   data.window->nodes.size(), data.window->frontiers.size(),
                   data.window->stats.attempts);
     const int w = textWidth(buf, s);
-    if (title_end + 6 * s + w + pad <= img.width)
-      drawText(img, img.width - pad - w, pad, buf, colors::kText, s);  // right of the title
+    if (title_end + 6 * s + w <= right)
+      drawText(img, right - w, pad, buf, colors::kText, s);  // right of the title
     else
       l2 += std::string("   ") + buf;
   }
-  drawText(img, pad, pad + line, l2, colors::kText, s);
+  drawText(img, pad, pad + line, fitText(l2, s, right - pad), colors::kText, s);
 
-  // Legend: swatches and the first-seen colour bar.
+  // Legend: swatches, wrapping onto the next line when the width runs out, then the
+  // first-seen colour bar.
   int x = pad;
   int y = pad + 2 * line;
   const int sw = 8 * s;
+  auto room = [&](int w) {
+    if (x > pad && x + w > right) {
+      x = pad;
+      y += line;
+    }
+  };
   auto item = [&](const Rgb& c, const std::string& label) {
+    room(sw + 2 * s + textWidth(label, s));
     fillRect(img, x, y, x + sw, y + sw, colors::kRobotOutline);
     fillRect(img, x + s, y + s, x + sw - s, y + sw - s, c);
     x = drawText(img, x + sw + 2 * s, y, label, colors::kText, s) + 6 * s;
   };
-  item(colors::kRobot, "robot");
-  item(colors::kTrajectory, "trajectory");
-  item(colors::kTree, "RRT tree");
-  item(colors::kFrontier, "frontier");
-  item(colors::kWindow, "window");
+  const Rgb swatches[] = {colors::kRobot, colors::kTrajectory, colors::kTree,
+                          colors::kFrontier, colors::kGoal, colors::kWindow};
+  for (std::size_t i = 0; i < std::size(kLegend); ++i) item(swatches[i], kLegend[i]);
   const bool by_time = data.explored_first_seen_s.size() == data.explored.size();
-  if (x + textWidth("explored, first seen: 0 s", s) + 100 * s > img.width) {
-    x = pad;  // no room on this line: the colour bar gets its own
-    y += line;
-  }
-  x = drawText(img, x, y, by_time ? "explored, first seen: 0 s" : "explored, by height: low",
-               colors::kText, s) + 3 * s;
-  const int bar = 60 * s;
-  for (int i = 0; i < bar; ++i) fillRect(img, x + i, y, x + i + 1, y + sw, explorationColor(i / (bar - 1.0)));
-  x += bar + 3 * s;
-  if (by_time) std::snprintf(buf, sizeof buf, "%.0f s", data.time_s);
+  const double span = data.first_seen_max_s > 0 ? data.first_seen_max_s : data.time_s;
+  const std::string label = by_time ? kBarLabel : "explored, by height: low";
+  if (by_time) std::snprintf(buf, sizeof buf, "%.0f s", span);
   else std::snprintf(buf, sizeof buf, "high");
+  room(textWidth(label, s) + 6 * s + 60 * s + textWidth(kBarWidestEnd, s));
+  // Narrower than one legend line: a shorter bar.
+  const int bar = std::clamp(right - x - textWidth(label, s) - 6 * s - textWidth(buf, s), 10 * s, 60 * s);
+  x = drawText(img, x, y, label, colors::kText, s) + 3 * s;
+  for (int i = 0; i < bar; ++i) fillRect(img, x + i, y, x + i + 1, y + sw, explorationColor(i / (bar - 1.0)));
+  if (by_time && data.first_seen_max_s > 0) {
+    // Where this frame is on the run's scale: a black tick.
+    const int at = x + static_cast<int>(std::lround(std::clamp(data.time_s / span, 0.0, 1.0) * (bar - 1)));
+    fillRect(img, at - s / 2, y - 2 * s, at - s / 2 + std::max(1, s), y + sw + 2 * s, colors::kText);
+  }
+  x += bar + 3 * s;
   drawText(img, x, y, buf, colors::kText, s);
+}
+
+void drawScaleBar(Image& img, const Camera& cam) {
+  if (!cam.orthographic || cam.vp_w <= 0) return;
+  const int s = textScale(img.width, img.height);
+  const double mpp = cam.metresPerPixel(Eigen::Vector3d::Zero());
+  // The largest 1, 2 or 5 x 10^k metres up to a fifth of the view's width.
+  const double target = 0.2 * cam.vp_w * mpp;
+  double len = std::pow(10.0, std::floor(std::log10(target)));
+  if (5 * len <= target) len *= 5;
+  else if (2 * len <= target) len *= 2;
+  const int px = static_cast<int>(std::lround(len / mpp));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, len >= 1 ? "%.0f m" : "%.1f m", len);
+  const int pad = 4 * s, th = 3 * s;
+  const int x0 = pad * 2, y1 = img.height - pad * 2;  // the bar's bottom
+  const int text_w = textWidth(buf, s);
+  // A white box behind, so that the bar reads on any floor.
+  fillRect(img, x0 - pad, y1 - th - 10 * s - pad, x0 + std::max(px, text_w) + pad, y1 + pad, colors::kHeader);
+  fillRect(img, x0, y1 - th, x0 + px, y1, colors::kText);
+  fillRect(img, x0, y1 - th - 3 * s, x0 + s, y1, colors::kText);            // end ticks
+  fillRect(img, x0 + px - s, y1 - th - 3 * s, x0 + px, y1, colors::kText);
+  drawText(img, x0 + (px - text_w) / 2, y1 - th - 10 * s, buf, colors::kText, s);
 }
 
 }  // namespace explore::render

@@ -28,6 +28,7 @@ constexpr Rgb kTrajectory{20, 20, 20};
 constexpr Rgb kTree{225, 85, 0};          // dark orange: readable on viridis yellow too
 constexpr Rgb kFrontier{255, 0, 220};
 constexpr Rgb kWindow{0, 90, 255};
+constexpr Rgb kGoal{0, 255, 255};         // cyan: in neither the greys nor viridis
 constexpr Rgb kText{0, 0, 0};
 }  // namespace colors
 
@@ -93,7 +94,12 @@ void fillRect(Image& img, int x0, int y0, int x1, int y1, const Rgb& c);
 // Text with stb_easy_font, scaled; returns the x just after the text.
 int drawText(Image& img, int x, int y, const std::string& text, const Rgb& c, int scale);
 int textWidth(const std::string& text, int scale);
-// The header band: title, sim time, explored volume, legend and the time colour bar.
+// The header band: title, sim time, explored volume, legend and the time colour bar,
+// all within the image's width (items wrap, a line too long is cut with "...").
 void drawHeader(Image& img, const SnapshotData& data, ViewKind view);
+// Top-down views: a scale bar of a round length in the view's bottom-left corner.
+void drawScaleBar(Image& img, const Camera& camera);
+// The longest prefix of `text` (with "..." when cut) at most `max_width` pixels wide.
+std::string fitText(const std::string& text, int scale, int max_width);
 
 }  // namespace explore::render

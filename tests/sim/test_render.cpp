@@ -191,6 +191,105 @@ TEST(Render, ExploredTreeFrontiersAndWindowAreDrawn) {
   EXPECT_GE(obl_colors.size(), 8u);
 }
 
+// "First seen" colours are on the run's scale (0 to its duration), not the frame's:
+// a voxel keeps its colour from one time-lapse frame to the next.
+TEST(Render, FirstSeenColoursAreFixedOverTheRun) {
+  const World w = floorAndWall();
+  const RenderParams p = smallParams();
+  auto r = makeOsmesaRenderer(w, p);
+  const auto cam = cameraFor(w, p, ViewKind::TopDown);
+  SnapshotData d;
+  d.robot.position = {-5.0, -5.0, 0.0};
+  d.explored = {{-7.25f, 5.25f, -0.25f}};
+  d.explored_first_seen_s = {25.0f};
+  d.first_seen_max_s = 100.0;
+  for (const double t : {30.0, 90.0}) {
+    d.time_s = t;
+    const Image img = r->render(d, ViewKind::TopDown);
+    writePng(img, outPath("topdown_first_seen_" + std::to_string(static_cast<int>(t)) + ".png"));
+    EXPECT_COLOR(img, *cam.toPixel({-7.25, 5.25, 0.0}), render::explorationColor(0.25)) << "t " << t;
+  }
+}
+
+TEST(Render, GoalIsDrawnAndTopDownHasAScaleBar) {
+  const World w = floorAndWall();
+  RenderParams p = smallParams();
+  p.width = p.height = 512;
+  auto r = makeOsmesaRenderer(w, p);
+  SnapshotData d;
+  d.robot.position = {-5.0, 0.0, 0.0};
+  d.goal = Eigen::Vector3d(-2.0, 6.0, 0.0);
+  const Image img = r->render(d, ViewKind::TopDown);
+  writePng(img, outPath("topdown_goal.png"));
+  const auto cam = cameraFor(w, p, ViewKind::TopDown);
+  EXPECT_COLOR(img, *cam.toPixel(*d.goal), colors::kGoal);
+  EXPECT_FALSE(near(pixel(img, *cam.toPixel({-2.0, 2.0, 0.0})), colors::kGoal));
+  // The legend names it: a cyan swatch in the header.
+  int cyan = 0;
+  for (int y = 0; y < render::headerHeight(p.width, p.height); ++y)
+    for (int x = 0; x < img.width; ++x) cyan += near(pixel(img, Eigen::Vector2d(x, y)), colors::kGoal);
+  EXPECT_GT(cyan, 10);
+  // Scale bar: the 24 m wide frame gets a 2 or 5 m bar (a fifth of the width at most),
+  // black, in the bottom-left corner below the floor.
+  const double mpp = cam.metresPerPixel({0, 0, 0});
+  int longest = 0;
+  for (int y = img.height - 40; y < img.height; ++y) {
+    int run = 0;
+    for (int x = 0; x < img.width / 2; ++x) {
+      run = pixel(img, Eigen::Vector2d(x, y))[0] < 40 ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  EXPECT_NEAR(longest * mpp, 5.0, 0.2);
+  const Image obl = r->render(d, ViewKind::Oblique);  // no scale under perspective
+  int obl_longest = 0;
+  for (int y = obl.height - 40; y < obl.height; ++y) {
+    int run = 0;
+    for (int x = 0; x < obl.width / 2; ++x) {
+      run = pixel(obl, Eigen::Vector2d(x, y))[0] < 40 ? run + 1 : 0;
+      obl_longest = std::max(obl_longest, run);
+    }
+  }
+  EXPECT_LT(obl_longest, 10);
+}
+
+// Every header text stays inside the image, however long the title and however
+// narrow the image: the right margin is left white.
+TEST(Render, HeaderTextStaysInsideTheFrame) {
+  const World w = floorAndWall();
+  for (const int width : {320, 200}) {
+    RenderParams p = smallParams();
+    p.width = width;
+    auto r = makeOsmesaRenderer(w, p);
+    SnapshotData d;
+    d.title = "a very long world name / a detector with a long name / seed 123456789";
+    d.time_s = 1234.5;
+    d.explored_volume_m3 = 123456.7;
+    d.robot.position = {-5.0, 0.0, 0.0};
+    d.explored = {{-7.25f, 5.25f, -0.25f}};
+    d.explored_first_seen_s = {25.0f};
+    WindowResult win;
+    win.nodes = {{-5, 0, 0.75}};
+    win.parents = {-1};
+    win.stats.attempts = 123456789;
+    d.window = &win;
+    const Image img = r->render(d, ViewKind::TopDown);
+    writePng(img, outPath("topdown_long_header_" + std::to_string(width) + ".png"));
+    int dark = 0, edge = 0;
+    for (int y = 0; y < render::headerHeight(p.width, p.height) - 2; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const bool ink = pixel(img, Eigen::Vector2d(x, y))[0] < 40;
+        dark += ink;
+        edge += ink && x >= img.width - 3;
+      }
+    EXPECT_GT(dark, 100) << width;
+    EXPECT_EQ(edge, 0) << width;
+  }
+  EXPECT_EQ(render::fitText("abcdef", 1, render::textWidth("abcdef", 1)), "abcdef");
+  const std::string cut = render::fitText("abcdefghij", 1, render::textWidth("abc...", 1));
+  EXPECT_EQ(cut, "abc...");
+}
+
 // Two floors 3 m apart: from the lower floor the slab above is cut away; from the
 // upper floor the lower floor's explored voxel is hidden under the slab.
 TEST(Render, MultiFloorIsCutAtTheRobotsLevel) {
