@@ -1,6 +1,6 @@
-# Run at every build (cmake -P): writes OUT, a C++ source defining
-# explore::cli::programVersion(), only when the text changes, so that an
-# unchanged version rebuilds nothing. The version is the project's, plus git's
+# Run by the build when the checkout changes (cmake -P, see tools/CMakeLists.txt):
+# writes OUT, a C++ source defining explore::cli::programVersion(), only when the
+# text changes, so that an unchanged version rebuilds nothing, and touches STAMP. The version is the project's, plus git's
 # commit when the sources are a checkout; uncommitted changes to tracked files
 # add a hash of the diff, so that two different dirty trees differ too (bench
 # reuses a run only when the version matches).
@@ -25,4 +25,7 @@ else()
 endif()
 if(NOT old STREQUAL text)
   file(WRITE "${OUT}" "${text}")
+endif()
+if(DEFINED STAMP)
+  file(TOUCH "${STAMP}")
 endif()
