@@ -142,6 +142,11 @@ TEST(Plot, MixedConfigsAreRefused) {
   if (!haveMatplotlib()) GTEST_SKIP() << "python3-matplotlib/numpy not installed";
   const fs::path d = freshDir("plot_mixed_config");
   const fs::path runs = copyFixture(d);
+  // Configs that differ only in the seed are one config.
+  std::ofstream(runs / "corridor-ada-seed1/config.yaml") << "run:\n  seed: 1\nada:\n  tau: 120\n";
+  std::ofstream(runs / "corridor-ada-seed2/config.yaml") << "run:\n  seed: 2\nada:\n  tau: 120\n";
+  const Output same = capture(kPlot + " " + runs.string() + " --out " + (d / "same").string());
+  EXPECT_EQ(same.rc, 0) << same.text;
   std::ofstream(runs / "corridor-ada-seed1/config.yaml") << "ada:\n  tau: 120\nepisode:\n  duration_s: 120\n";
   std::ofstream(runs / "corridor-ada-seed2/config.yaml") << "ada:\n  tau: 60\nepisode:\n  duration_s: 120\n";
   const Output o = capture(kPlot + " " + runs.string() + " --out " + (d / "out").string());
