@@ -147,6 +147,20 @@ TEST(Bench, ReuseNeedsTheSameConfigWorldAndVersion) {
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find(refused + "world_file: "), std::string::npos) << r.out;
 
+  EXPECT_EQ(fs::last_write_time(d / "runs/corridor-ada-seed1/summary.json"), stamp);  // all refused so far
+
+  // A run redone outside bench (same settings, but not the run that was keyed).
+  r = run("run --world corridor --detector ada --seed 1 --duration 10 --snapshot-every 10 --quiet --force --out " +
+          (d / "runs/corridor-ada-seed1").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  r = run(ada + " --duration 10");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find(refused + "its summary.json is not the one keyed (the run was redone outside bench)" + hint),
+            std::string::npos) << r.out;
+  r = run(ada + " --duration 10 --force");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto stamp2 = fs::last_write_time(d / "runs/corridor-ada-seed1/summary.json");
+
   // A run made by another version of the program.
   const fs::path key = d / "runs/corridor-ada-seed1/run_key.txt";
   const std::string text = readFile(key);
@@ -161,7 +175,7 @@ TEST(Bench, ReuseNeedsTheSameConfigWorldAndVersion) {
   r = run(ada + " --duration 10");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find(refused + "no run_key.txt (not made by this bench)"), std::string::npos) << r.out;
-  EXPECT_EQ(fs::last_write_time(d / "runs/corridor-ada-seed1/summary.json"), stamp);  // all refused
+  EXPECT_EQ(fs::last_write_time(d / "runs/corridor-ada-seed1/summary.json"), stamp2);  // refused again
 
   // --force runs it again, with the new duration, and keys it.
   r = run(ada + " --duration 12 --force");

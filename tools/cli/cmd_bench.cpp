@@ -275,7 +275,7 @@ int runBench(const BenchOptions& o) {
     ++done;
     const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     const bool ok = rc == 0 && runComplete(j.dir.string());
-    if (ok) writeText(j.dir / kRunKeyFile, j.key);  // only a complete run gets a key
+    if (ok) writeRunKey(j.dir.string(), j.key);  // only a complete run gets a key
     if (!ok) ++failed;
     std::cout << "bench: [" << done << "/" << todo.size() << "] " << j.name
               << (ok ? " done" : " FAILED") << " (exit " << rc << ", " << static_cast<int>(secs)
@@ -295,6 +295,7 @@ int runBench(const BenchOptions& o) {
   std::set<std::string> durations;
   std::string keys;
   for (const auto& j : all) {
+    if (runComplete(j.dir.string())) stampRunKey(j.dir.string());  // a Slurm task's key
     keys += runKeyHash(j.key) + "\n";
     durations.insert(number(j.duration));
     // Only this call's runs: complete, and made with this key.

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace explore::cli {
@@ -76,13 +77,59 @@ std::string runKeyHash(const std::string& key_text) {
   return key_text.substr(4, key_text.find('\n') - 4);
 }
 
-std::string runKeyMismatch(const std::string& run_dir, const std::string& expected) {
-  const std::filesystem::path file = std::filesystem::path(run_dir) / kRunKeyFile;
-  std::ifstream in(file);
-  if (!in) return std::string("no ") + kRunKeyFile + " (not made by this bench)";
+namespace {
+
+constexpr const char* kSummaryLine = "summary_json: ";
+
+bool readAll(const std::filesystem::path& p, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string recorded = ss.str();
+  text = ss.str();
+  return true;
+}
+
+// Splits off the trailing summary hash line, if there is one.
+std::string splitSummaryHash(std::string& recorded) {
+  const auto at = recorded.rfind(std::string("\n") + kSummaryLine);
+  if (at == std::string::npos) return "";
+  std::string line = recorded.substr(at + 1);
+  recorded.erase(at + 1);
+  line = line.substr(std::string(kSummaryLine).size());
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+  return line;
+}
+
+std::string summaryHash(const std::filesystem::path& run) {
+  std::string text;
+  return readAll(run / "summary.json", text) ? fnv1a64Hex(text) : "";
+}
+
+}  // namespace
+
+void writeRunKey(const std::string& run_dir, const std::string& key) {
+  const std::filesystem::path run(run_dir);
+  std::ofstream out(run / kRunKeyFile, std::ios::binary);
+  out << key << kSummaryLine << summaryHash(run) << "\n";
+  if (!out) throw std::runtime_error("bench: cannot write " + (run / kRunKeyFile).string());
+}
+
+void stampRunKey(const std::string& run_dir) {
+  const std::filesystem::path run(run_dir);
+  std::string recorded;
+  if (!readAll(run / kRunKeyFile, recorded) || !splitSummaryHash(recorded).empty()) return;
+  if (!std::filesystem::exists(run / "summary.json")) return;
+  writeRunKey(run_dir, recorded);
+}
+
+std::string runKeyMismatch(const std::string& run_dir, const std::string& expected) {
+  const std::filesystem::path run(run_dir);
+  std::string recorded;
+  if (!readAll(run / kRunKeyFile, recorded)) return std::string("no ") + kRunKeyFile + " (not made by this bench)";
+  const std::string summary = splitSummaryHash(recorded);
+  if (!summary.empty() && summary != summaryHash(run))
+    return std::string("its summary.json is not the one keyed (the run was redone outside bench)");
   if (recorded == expected) return "";
   // Name the first input that differs; config lines get their section's name.
   const auto a = lines(recorded), b = lines(expected);

@@ -27,7 +27,14 @@ std::string runKeyHash(const std::string& key_text);
 
 // "" when a run's recorded key equals `expected`; otherwise why not, in a few
 // words naming the first input that differs, e.g. "episode.duration_s: 120 in
-// the run, 150 now" or "no run_key.txt".
+// the run, 150 now" or "no run_key.txt". A recorded key ends with the hash of the
+// run's summary.json as it was keyed: a run redone outside bench (explore run
+// --force into it) does not pass for the keyed one.
 std::string runKeyMismatch(const std::string& run_dir, const std::string& expected);
+
+// Writes RUN/run_key.txt for a run that is complete: `key` and its summary.json's hash.
+void writeRunKey(const std::string& run_dir, const std::string& key);
+// A key without the summary's hash (the Slurm job script copies only the key) gets it.
+void stampRunKey(const std::string& run_dir);
 
 }  // namespace explore::cli
