@@ -35,6 +35,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/slurm/CMakeLists.txt)
   add_subdirectory(slurm)
 endif()
 
+# Fuzz targets and the replay of their seed corpus and reproducers.
+add_subdirectory(fuzz)
+
 # explore report's page in headless Chromium (label browser).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
