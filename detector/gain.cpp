@@ -474,29 +474,35 @@ bool walkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, co
 
 }  // namespace
 
-bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  // The voxels of OccupancyMap::lineOfSight: computeRayKeys on the float points, then
-  // the end voxel; false at the first occupied one.
-  Cache& c = *cache_;
-  const octomap::OcTree& tree = map.tree();
+namespace {
+
+// The keys of computeRayKeys(a, b) on the float points (then the end key itself
+// when `with_end`), stop(key) on each: false as soon as it says stop.
+template <class Stop>
+bool walkSegment(const octomap::OcTree& tree, const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool with_end,
+                 Stop stop) {
   const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
   const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
   octomap::OcTreeKey key_origin, key_end;
   if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
-  const auto occupied = [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) == kOccupied; };
-  if (occupied(key_end)) return false;
-  return walkRayKeys(tree, origin, end, key_origin, key_end, occupied);
+  if (with_end && stop(key_end)) return false;
+  return walkRayKeys(tree, origin, end, key_origin, key_end, stop);
+}
+
+}  // namespace
+
+bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  // The voxels of OccupancyMap::lineOfSight: computeRayKeys, then the end voxel;
+  // false at the first occupied one.
+  Cache& c = *cache_;
+  const octomap::OcTree& tree = map.tree();
+  return walkSegment(tree, a, b, true, [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) == kOccupied; });
 }
 
 bool GainEvaluator::lineFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   Cache& c = *cache_;
   const octomap::OcTree& tree = map.tree();
-  const octomap::point3d origin(float(a.x()), float(a.y()), float(a.z()));
-  const octomap::point3d end(float(b.x()), float(b.y()), float(b.z()));
-  octomap::OcTreeKey key_origin, key_end;
-  if (!tree.coordToKeyChecked(end, key_end) || !tree.coordToKeyChecked(origin, key_origin)) return false;
-  return walkRayKeys(tree, origin, end, key_origin, key_end,
-                     [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) != kFree; });
+  return walkSegment(tree, a, b, false, [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) != kFree; });
 }
 
 bool GainEvaluator::boxSweepFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
