@@ -55,7 +55,8 @@ struct PlannerParams {
   }
 };
 
-// Defaults: CMU vehicle limits (reference-setup.md).
+// Defaults: CMU vehicle limits (HongbiaoZ/autonomous_exploration_development_environment:
+// 2 m/s, 90 deg/s).
 struct FollowerParams {
   double cruise_speed = 2.0;       // m/s; CMU max speed
   double max_yaw_rate_deg = 90.0;  // deg/s; CMU max yaw rate

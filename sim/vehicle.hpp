@@ -7,7 +7,7 @@
 
 namespace explore {
 
-// Defaults: CMU environment vehicle (reference-setup.md).
+// Defaults: CMU environment vehicle (HongbiaoZ/autonomous_exploration_development_environment).
 struct VehicleParams {
   double length = 0.6;             // m, footprint
   double width = 0.6;              // m, footprint

@@ -91,7 +91,7 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-// Vehicle envelope used by the start check (CMU vehicle, reference-setup.md).
+// Vehicle envelope used by the start check (the CMU environment's 0.6 x 0.6 m vehicle).
 constexpr double kFootprint = 0.6;       // m, square footprint
 constexpr double kClearanceLow = 0.05;   // m above ground: below this, the ground itself
 constexpr double kClearanceHigh = 0.7;   // m above ground: body + sensor mount

@@ -1,4 +1,4 @@
-# DSVP indoor defaults (reference-setup.md, DSVP table).
+# DSVP indoor defaults (HongbiaoZ/dsv_planner dsvp_launch/config).
 map:
   resolution: 0.30
 rrt:

@@ -1,4 +1,4 @@
-# DSVP forest defaults (reference-setup.md, DSVP table).
+# DSVP forest defaults (HongbiaoZ/dsv_planner dsvp_launch/config).
 map:
   resolution: 0.35
 rrt:

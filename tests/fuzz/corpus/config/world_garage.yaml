@@ -1,4 +1,4 @@
-# DSVP garage defaults (reference-setup.md, DSVP table).
+# DSVP garage defaults (HongbiaoZ/dsv_planner dsvp_launch/config).
 map:
   resolution: 0.35
 rrt:
