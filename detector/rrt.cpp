@@ -83,9 +83,8 @@ bool RrtWindow::edgeOk(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const
   return in_->view.edgeTraversable(a, b) && (!box_test_ || box_test_(a, b));
 }
 
-bool RrtWindow::keepsNothing(const DetectorInput& in, const Eigen::Vector3d& root, const KeepRule& keep,
+bool RrtWindow::keepsNothing(const Eigen::Vector3d& root, const KeepRule& keep,
                              const std::vector<Eigen::Vector3d>& old_nodes) const {
-  (void)in;
   if (keep.kind != KeepRule::Kind::Graph || old_nodes.empty()) return false;
   // pruneGraph: the old vertex nearest the robot must be close and reachable from it.
   std::size_t best = 0;
@@ -127,7 +126,7 @@ long RrtWindow::begin(const DetectorInput& in, const Rect& window, const std::op
   const std::vector<int> old_parents = tree_.parents();
   tree_.clear();
   tree_.add(root, -1);
-  const bool keep_none = keepsNothing(in, root, keep, old_nodes);
+  const bool keep_none = keepsNothing(root, keep, old_nodes);
 
   // Old nodes are in insertion order, so a parent always precedes its children.
   const std::vector<double> old_gains = gains_;

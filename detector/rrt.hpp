@@ -139,7 +139,8 @@ class RrtWindow {
   bool edgeOk(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
  private:
-  bool keepsNothing(const DetectorInput& in, const Eigen::Vector3d& root, const KeepRule& keep,
+  // KeepRule::Kind::Graph: nothing is kept when the old node nearest the robot is far or blocked.
+  bool keepsNothing(const Eigen::Vector3d& root, const KeepRule& keep,
                     const std::vector<Eigen::Vector3d>& old_nodes) const;
   RrtParams rrt_;
   GainEvaluator gain_;
