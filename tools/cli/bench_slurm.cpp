@@ -415,8 +415,22 @@ fi
 IFS=$'\t' read -r -a f <<< "${line[0]}"
 task="${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}"
 echo "explore bench: task $task on $(hostname): ${f[0]} (log ${f[2]})"
-"${f[@]:4}" > "${f[2]}" 2>&1
+# The run goes in the background so that a cancel (SIGTERM to this script) reaches it
+# even when it comes as the run is forked: a child that Slurm's process tracking missed
+# would otherwise go on alone. The trap is set before the fork for that reason.
+child=""
+term=0
+trap 'term=1; [ -n "$child" ] && kill -TERM "$child" 2>/dev/null' TERM
+"${f[@]:4}" > "${f[2]}" 2>&1 &
+child=$!
+[ "$term" -eq 0 ] || kill -TERM "$child" 2>/dev/null
+wait "$child"
 rc=$?
+# A trapped signal ends `wait` early (128 + 15): wait again for the run's own exit code.
+while [ "$term" -eq 1 ] && kill -0 "$child" 2>/dev/null; do
+  wait "$child"
+  rc=$?
+done
 if [ "$rc" -eq 0 ] && [ -f "${f[1]}/summary.json" ]; then
   cp "${f[3]}" "${f[1]}/run_key.txt" || rc=1
 fi
@@ -467,8 +481,11 @@ SlurmResult runOnSlurm(const fs::path& bench, const std::vector<SlurmRun>& todo,
     if (!follow(bench, job, o, interrupted, failed)) return stopped(job.id);
   }
   result.collected = true;
+  // Failed unless made good by a resubmission: complete *and* keyed, as the tables count
+  // it. A process that escaped its cancelled task (proctrack/linuxproc can lose a child
+  // forked as the signal came) may still finish the run, but without the job script's key.
   for (const auto& [name, dir] : failed)
-    if (!runComplete(dir.string())) ++result.failed;  // not made good by a resubmission
+    if (!runComplete(dir.string()) || !fs::exists(dir / kRunKeyFile)) ++result.failed;
   return result;
 }
 
