@@ -1,6 +1,7 @@
 #include "sim/episode.hpp"
 
 #include "detector/map.hpp"
+#include "sim/background_worker.hpp"
 #include "sim/checked_file.hpp"
 #include "sim/lidar.hpp"
 #include "sim/metrics.hpp"
@@ -8,6 +9,7 @@
 #include "sim/vehicle.hpp"
 
 #include <octomap/OcTree.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +17,8 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <memory>
+#include <thread>
 #include <unordered_set>
 #include <vector>
 
@@ -159,6 +163,7 @@ class Episode {
         autonomy_(autonomy),
         renderer_(renderer),
         recorder_(options.out_dir),
+        background_(runThreads(options.threads) > 1),
         scene_(world),  // upright cylinders as exact prisms: the fast path for forests
         lidar_(scene_, config.lidar, deriveSeed(options.seed, kLidarSeedStream)),
         vehicle_(world.mesh, world.start, config.vehicle),
@@ -310,20 +315,38 @@ class Episode {
     scoring_.addPosition(vehicle_.pose().position);
   }
 
+  // Record, snapshots: a copy of what the picture shows goes to the background
+  // worker, which renders and writes it while the loop goes on.
   void snapshot(double t) {
     const auto t0 = Clock::now();
-    SnapshotData d;
+    struct Job {
+      SnapshotData data;
+      WindowResult window;  // the copy data.window points at
+    };
+    auto job = std::make_shared<Job>();
+    SnapshotData& d = job->data;
     d.time_s = t;
     d.title = world_.name + " / " + options_.detector + " / seed " + std::to_string(options_.seed);
     d.robot = vehicle_.pose();
     d.trajectory = trail_;
     d.explored = seen_.centres();
     d.explored_first_seen_s = seen_.firstSeen();
-    d.window = autonomy_.lastWindow();
+    if (const WindowResult* w = autonomy_.lastWindow()) {
+      job->window = *w;
+      d.window = &job->window;
+    }
     d.explored_volume_m3 = scoring_.explored();
+    d.goal = autonomy_.goal();
+    // The run's duration ends the first-seen colour scale: every frame of a time-lapse
+    // uses the same colours.
+    d.first_seen_max_s = std::max(config_.episode.duration_s, t);
     last_snapshot_t_ = t;  // also when a write fails: it is not retried at the end
-    recorder_.writeSnapshot(renderer_->render(d, ViewKind::TopDown), ViewKind::TopDown, t);
-    if (config_.render.oblique) recorder_.writeSnapshot(renderer_->render(d, ViewKind::Oblique), ViewKind::Oblique, t);
+    const bool oblique = config_.render.oblique;
+    background_.submit([this, job, oblique] {
+      recorder_.writeSnapshot(renderer_->render(job->data, ViewKind::TopDown), ViewKind::TopDown, job->data.time_s);
+      if (oblique)
+        recorder_.writeSnapshot(renderer_->render(job->data, ViewKind::Oblique), ViewKind::Oblique, job->data.time_s);
+    });
     sum_.stages.snapshot += secondsSince(t0);
   }
 
@@ -396,6 +419,8 @@ class Episode {
     };
     attempt([&] { recorder_.closeCsvs(); });
     if (snapshots_ && last_snapshot_t_ != sim_time) attempt([&] { snapshot(sim_time); });
+    attempt([&] { background_.wait(); });
+    sum_.stages.snapshot_render = background_.busySeconds();
     attempt([&] { recorder_.writeMap(map_); });
     fill(sum_, sim_time);
     progress(sum_.sim_time_s, true);
@@ -414,6 +439,8 @@ class Episode {
   Renderer* renderer_;
   const Clock::time_point wall0_ = Clock::now();
   RunRecorder recorder_;
+  // Snapshots' rendering and writing; destroyed before the recorder and the renderer.
+  BackgroundWorker background_;
 
   // The simulated robot.
   RayScene scene_;
@@ -438,6 +465,13 @@ class Episode {
 };
 
 }  // namespace
+
+int runThreads(int requested) {
+  if (requested > 0) return requested;
+  cpu_set_t set;  // the CPUs this process may run on (a Slurm task's, a taskset's)
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, int(std::thread::hardware_concurrency()));
+}
 
 std::uint64_t deriveSeed(std::uint64_t run_seed, std::uint64_t stream) {
   // splitmix64 of (seed, stream): independent, well-mixed streams from one seed.

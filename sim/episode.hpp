@@ -38,6 +38,9 @@ struct EpisodeOptions {
   // The signal that set `interrupt`: SIGTERM ends as `terminated`, anything else as
   // `interrupted` (null: interrupted).
   const std::atomic<int>* stop_signal = nullptr;
+  // Threads the run may use (0: as many as the machine has). The run's files do not
+  // depend on it; with 2 or more, snapshots are rendered and written beside the loop.
+  int threads = 0;
 };
 // Duration, planning period and snapshot period come from config.episode.
 
@@ -50,7 +53,8 @@ struct StageTimes {
   double view = 0;        // LocalView::build
   double detector = 0;    // FrontierDetector::detect
   double planner = 0;     // ExplorationPlanner::update + command
-  double snapshot = 0;    // rendering and PNG writing
+  double snapshot = 0;    // the loop's time on snapshots (all of it with 1 thread)
+  double snapshot_render = 0;  // rendering and PNG writing (beside the loop with 2+ threads)
 };
 
 struct EpisodeSummary {
@@ -133,6 +137,8 @@ class Autonomy {
   virtual long safetyVetoes() const { return 0; }
   // The latest detector window (for snapshots), or null.
   virtual const WindowResult* lastWindow() const { return nullptr; }
+  // The current goal (for snapshots), if there is one.
+  virtual std::optional<Eigen::Vector3d> goal() const { return std::nullopt; }
   // Wall seconds spent in command() so far (planner stage of the profile).
   virtual double commandSeconds() const { return 0; }
 };
@@ -146,6 +152,9 @@ std::string detectorNames();
 
 std::unique_ptr<Autonomy> makeExplorationAutonomy(const Config& config, const std::string& detector,
                                                   std::uint64_t seed, const Rect& bounds);
+
+// The threads a run uses for EpisodeOptions::threads (0: the machine's count).
+int runThreads(int requested);
 
 // Seeds of the random parts, derived deterministically from the run seed.
 std::uint64_t deriveSeed(std::uint64_t run_seed, std::uint64_t stream);

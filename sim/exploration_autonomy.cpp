@@ -107,7 +107,7 @@ class ExplorationAutonomy : public Autonomy {
   std::vector<Eigen::Vector3d> frontiersLeft() const override { return planner_.frontiersLeft(); }
   std::vector<Eigen::Vector3d> abandonedGoals() const override { return planner_.blacklist(); }
   long goalsAbandoned() const override { return planner_.goalsAbandoned(); }
-  std::optional<Eigen::Vector3d> goal() const {
+  std::optional<Eigen::Vector3d> goal() const override {
     return planner_.hasGoal() ? std::optional<Eigen::Vector3d>(planner_.goal()) : std::nullopt;
   }
   long safetyVetoes() const override { return safety_.stats().vetoed; }
@@ -139,26 +139,6 @@ class ExplorationAutonomy : public Autonomy {
   WindowResult window_;
   bool has_window_ = false;
   double command_s_ = 0;
-};
-
-// What the loop's snapshot data leaves out, added before drawing: the planner's
-// goal, and the run's duration as the end of the first-seen colour scale (the same
-// in every frame, so that a time-lapse's colours agree).
-class SnapshotExtras : public Renderer {
- public:
-  SnapshotExtras(std::unique_ptr<Renderer> inner, const ExplorationAutonomy* autonomy, double duration_s)
-      : inner_(std::move(inner)), autonomy_(autonomy), duration_s_(duration_s) {}
-  Image render(const SnapshotData& data, ViewKind view) override {
-    SnapshotData d = data;
-    if (autonomy_) d.goal = autonomy_->goal();
-    d.first_seen_max_s = std::max(duration_s_, data.time_s);
-    return inner_->render(d, view);
-  }
-
- private:
-  std::unique_ptr<Renderer> inner_;
-  const ExplorationAutonomy* autonomy_;
-  double duration_s_;
 };
 
 }  // namespace
@@ -203,10 +183,7 @@ EpisodeSummary runExploration(const World& world, const Config& config, const Ep
   bounds.max = world.bounds.max().head<2>();
   auto autonomy = makeExplorationAutonomy(config, options.detector, options.seed, bounds);
   std::unique_ptr<Renderer> renderer;
-  if (config.episode.snapshot_every_s > 0)
-    renderer = std::make_unique<SnapshotExtras>(makeOsmesaRenderer(world, config.render),
-                                                dynamic_cast<const ExplorationAutonomy*>(autonomy.get()),
-                                                config.episode.duration_s);
+  if (config.episode.snapshot_every_s > 0) renderer = makeOsmesaRenderer(world, config.render);
   return runEpisode(world, config, options, *autonomy, renderer.get());
 }
 

@@ -98,7 +98,8 @@ std::string summaryToJson(const EpisodeSummary& s) {
   o << "  \"stage_wall_s\": {\"physics\": " << jsonNum(t.physics, 3) << ", \"lidar\": " << jsonNum(t.lidar, 3)
     << ", \"map_insert\": " << jsonNum(t.map_insert, 3) << ", \"metrics\": " << jsonNum(t.metrics, 3)
     << ", \"view\": " << jsonNum(t.view, 3) << ", \"detector\": " << jsonNum(t.detector, 3)
-    << ", \"planner\": " << jsonNum(t.planner, 3) << ", \"snapshot\": " << jsonNum(t.snapshot, 3) << "}\n";
+    << ", \"planner\": " << jsonNum(t.planner, 3) << ", \"snapshot\": " << jsonNum(t.snapshot, 3)
+    << ", \"snapshot_render\": " << jsonNum(t.snapshot_render, 3) << "}\n";
   o << "}\n";
   return o.str();
 }

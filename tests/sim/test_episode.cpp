@@ -305,6 +305,39 @@ TEST(Episode, SameSeedIsByteIdenticalAnotherSeedDiffers) {
   for (int col : {0, 1, 2, 3, 4, 5, 6, 7, 18}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
 }
 
+// The run's files do not depend on the threads it may use: snapshots are rendered
+// and written beside the loop from a copy of what they show (issue 15).
+TEST(Episode, ThreadCountDoesNotChangeTheRunsFiles) {
+  std::vector<std::string> dirs;
+  for (int threads : {1, 2, 8}) {
+    Config c = loadRunConfig("room", "dsvp", {}, {});
+    c.episode.duration_s = 20.0;
+    c.episode.snapshot_every_s = 5.0;
+    EpisodeOptions o;
+    o.detector = "dsvp";
+    o.seed = 5;
+    o.threads = threads;
+    o.out_dir = tempDir("threads_" + std::to_string(threads));
+    const EpisodeSummary s = runExploration(room(), c, o);
+    ASSERT_NE(s.status, "error") << s.reason;
+    dirs.push_back(o.out_dir);
+  }
+  for (std::size_t k = 1; k < dirs.size(); ++k) {
+    const std::string& a = dirs[0];
+    const std::string& b = dirs[k];
+    EXPECT_EQ(readFile(a + "/trajectory.csv"), readFile(b + "/trajectory.csv")) << b;
+    EXPECT_EQ(readFile(a + "/map.bt"), readFile(b + "/map.bt")) << b;
+    const std::string wa = readFile(a + "/windows.csv"), wb = readFile(b + "/windows.csv");
+    for (int col : {0, 1, 2, 3, 4, 5, 6, 7, 18}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
+    int pictures = 0;
+    for (const auto& e : std::filesystem::directory_iterator(a + "/snapshots")) {
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(readFile(e.path().string()), readFile(b + "/snapshots/" + name)) << b << " " << name;
+      ++pictures;
+    }
+    EXPECT_GE(pictures, 4) << a;  // every 5 s of 20 s, and the oblique views if on
+  }
+}
 
 // Issue 17: a running run is recognisable by its summary.json (status `running`,
 // rewritten every 30 s of sim time), and SIGTERM ends it as `terminated`.

@@ -112,6 +112,9 @@ std::vector<std::string> runArgs(const std::string& exe, const Job& j, const Ben
   if (o.duration >= 0) a.insert(a.end(), {"--duration", number(o.duration)});
   if (!o.config.empty()) a.insert(a.end(), {"--config", o.config});
   for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
+  // The jobs share the CPUs: a run alone on the machine gets all of them.
+  if (o.backend != "slurm")
+    a.insert(a.end(), {"--threads", std::to_string(std::max(1, runThreads(0) / std::max(1, o.jobs)))});
   if (fs::exists(j.dir)) a.push_back("--force");  // a stopped, incomplete run is redone
   return a;
 }

@@ -42,6 +42,7 @@ struct RunArgs {
   bool force = false;
   std::string snapshot_every;  // empty: from the config (episode.snapshot_every_s)
   bool quiet = false;
+  int threads = 0;             // 0: the CPUs this process may use
 };
 
 struct FlagError : std::runtime_error {
@@ -118,6 +119,7 @@ int runCommand(const RunArgs& a) {
   opt.progress = !a.quiet && isatty(fileno(stderr));
   opt.interrupt = &g_interrupted;
   opt.stop_signal = &g_signal;
+  opt.threads = a.threads;
 
   g_interrupted.store(false);
   g_signal.store(0);
@@ -179,6 +181,10 @@ void addRun(CLI::App& app, int& rc) {
   cmd->add_option("--snapshot-every", args->snapshot_every,
                   "Snapshot period in sim seconds, 0 = off (default: episode.snapshot_every_s)");
   cmd->add_flag("--quiet", args->quiet, "No progress line and no closing line");
+  cmd->add_option("--threads", args->threads,
+                  "Threads the run may use, 0 = the CPUs it may run on (the run's files do not depend on it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
   cmd->callback([args, &rc] { rc = runCommand(*args); });
 }
 
