@@ -6,4 +6,4 @@ if(NOT DETECTOR_SOURCES)  # while a module is still empty
 endif()
 add_library(explore_detector STATIC ${DETECTOR_SOURCES})
 add_library(explore::detector ALIAS explore_detector)
-target_link_libraries(explore_detector PUBLIC explore_options Eigen3::Eigen explore_octomap nanoflann::nanoflann)
+target_link_libraries(explore_detector PUBLIC explore_options Eigen3::Eigen explore_octomap nanoflann::nanoflann Threads::Threads)

@@ -1,4 +1,5 @@
 #include "detector/map.hpp"
+#include "detector/task_pool.hpp"
 #include "detector/ray_dda.hpp"
 
 #include <octomap/OcTree.h>
@@ -47,6 +48,13 @@ OccupancyMap::OccupancyMap(const MapParams& params)
 }
 
 OccupancyMap::~OccupancyMap() = default;
+
+void OccupancyMap::setThreads(int threads) {
+  if (threads <= 1)
+    pool_.reset();
+  else if (!pool_ || pool_->threads() != threads)
+    pool_ = std::make_unique<TaskPool>(threads);
+}
 
 void OccupancyMap::insertScan(const Scan& scan) {
   if (params_.fast_insert)
@@ -100,6 +108,7 @@ struct OccupancyMap::Scratch {
   std::vector<std::uint8_t> grid;  // 0 untouched, 1 free, 2 occupied (dense cube)
   int n = 0;                       // cube side in voxels
   OccupancyMapCellBuffer free_cells;
+  std::vector<OccupancyMapCellBuffer> parts;  // free cells per thread (threads > 1)
   std::vector<OccupancyMapScratchCell> occ_cells;
   std::vector<std::uint64_t> items, tmp;  // Morton code, bit 63 = occupied
   octomap::KeyRay ray;
@@ -138,6 +147,10 @@ octomap::OcTreeKey unmorton(std::uint64_t c) {
 // OcTreeBaseImpl::computeRayKeys (octomap 1.9), same arithmetic, marking free cells in
 // the dense cube (index maintained
 // incrementally). Returns false if a key left the cube.
+// kShared: several threads walk rays into one grid at once. A cell is claimed by
+// an atomic exchange (0 -> 1), so each free cell lands in exactly one thread's buffer;
+// the buffers' union is the same set whatever the split.
+template <bool kShared>
 bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::point3d& origin,
                   const octomap::OcTreeKey& key_origin, const octomap::point3d& end, const long base[3],
                   long n, std::uint8_t* grid, OccupancyMapCellBuffer& buf) {
@@ -155,11 +168,18 @@ bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::po
   const long stride[3] = {n * n, n, 1};
   long rel[3] = {long(key_origin[0]) - base[0], long(key_origin[1]) - base[1], long(key_origin[2]) - base[2]};
   long idx = rel[0] * stride[0] + rel[1] * stride[1] + rel[2];
-  auto mark = [&](const octomap::OcTreeKey& k) {
-    if (grid[idx] == 0) {
+  auto claim = [&]() {
+    if constexpr (kShared) {
+      return __atomic_load_n(&grid[idx], __ATOMIC_RELAXED) == 0 &&
+             __atomic_exchange_n(&grid[idx], std::uint8_t(1), __ATOMIC_RELAXED) == 0;
+    } else {
+      if (grid[idx] != 0) return false;
       grid[idx] = 1;
-      *w++ = {std::uint32_t(idx), morton(k)};
+      return true;
     }
+  };
+  auto mark = [&](const octomap::OcTreeKey& k) {
+    if (claim()) *w++ = {std::uint32_t(idx), morton(k)};
   };
   mark(key_origin);
   const RayDda r = startRayDda(t, resolution, origin, end, key_origin);
@@ -210,11 +230,9 @@ bool rayKeysDense(const octomap::OcTree& t, double resolution, const octomap::po
     const double dist_from_origin = std::min(std::min(t0, t1), t2);
     if (dist_from_origin > length) break;
     if (out_of_cube) return false;
-    if (grid[idx] == 0) {
-      grid[idx] = 1;
+    if (claim())
       *w++ = {std::uint32_t(idx), morton(octomap::OcTreeKey(octomap::key_type(packed >> 32),
                                                            octomap::key_type(packed >> 16), octomap::key_type(packed)))};
-    }
   }
   return true;
 }
@@ -312,30 +330,55 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
       return true;
     };
     const long base[3] = {bx, by, bz};
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const octomap::point3d& p = cloud[i];
-      if ((p - o).norm() <= maxrange) {
-        if (!rayKeysDense(*tree_, res, o, ko, p, base, n, S.grid.data(), S.free_cells)) overflow = true;
-        octomap::OcTreeKey key;
-        if (tree_->coordToKeyChecked(p, key)) {
-          std::uint32_t idx;
-          if (!index(key, idx)) {
-            overflow = true;
-          } else if (S.grid[idx] != 2) {
-            S.grid[idx] = 2;
-            S.occ_cells.push_back({idx, morton(key)});
-          }
-        }
-      } else {
-        const octomap::point3d dir = (p - o).normalized();
-        const octomap::point3d end = o + dir * float(maxrange);
-        if (!rayKeysDense(*tree_, res, o, ko, end, base, n, S.grid.data(), S.free_cells)) overflow = true;
+    // Where a ray stops clearing: its end point, or max_range along it.
+    auto rayEnd = [&](const octomap::point3d& p) {
+      return (p - o).norm() <= maxrange ? p : o + (p - o).normalized() * float(maxrange);
+    };
+    auto hitKey = [&](const octomap::point3d& p) {  // an end point within range: occupied
+      octomap::OcTreeKey key;
+      if ((p - o).norm() > maxrange || !tree_->coordToKeyChecked(p, key)) return;
+      std::uint32_t idx;
+      if (!index(key, idx)) {
+        overflow = true;
+      } else if (S.grid[idx] != 2) {
+        S.grid[idx] = 2;
+        S.occ_cells.push_back({idx, morton(key)});
       }
+    };
+    const int parts = pool_ ? pool_->threads() : 1;
+    if (parts == 1) {
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (!rayKeysDense<false>(*tree_, res, o, ko, rayEnd(cloud[i]), base, n, S.grid.data(), S.free_cells))
+          overflow = true;
+        hitKey(cloud[i]);
+      }
+    } else {
+      // The free cells of contiguous slices of the rays, one slice per thread, then the
+      // hits in ray order: the same sets as the one-thread loop (occupied wins over free
+      // either way, and the items are sorted before the update).
+      S.parts.resize(std::size_t(parts));
+      std::vector<char> part_overflow(std::size_t(parts), 0);
+      const std::size_t m = cloud.size();
+      pool_->run([&](int k) {
+        OccupancyMapCellBuffer& buf = S.parts[std::size_t(k)];
+        buf.clear();
+        for (std::size_t i = m * std::size_t(k) / parts, e = m * std::size_t(k + 1) / parts; i < e; ++i)
+          if (!rayKeysDense<true>(*tree_, res, o, ko, rayEnd(cloud[i]), base, n, S.grid.data(), buf))
+            part_overflow[std::size_t(k)] = 1;
+      });
+      for (char f : part_overflow) overflow |= f != 0;
+      for (std::size_t i = 0; i < m; ++i) hitKey(cloud[i]);
     }
-    for (const auto& c : S.free_cells) {
-      if (S.grid[c.idx] == 1) S.items.push_back(c.code);  // occupied wins over free
-      S.grid[c.idx] = 0;
-    }
+    auto takeFree = [&](const OccupancyMapCellBuffer& cells) {
+      for (const auto& c : cells) {
+        if (S.grid[c.idx] == 1) S.items.push_back(c.code);  // occupied wins over free
+        S.grid[c.idx] = 0;
+      }
+    };
+    if (parts == 1)
+      takeFree(S.free_cells);
+    else
+      for (const auto& buf : S.parts) takeFree(buf);
     for (const auto& c : S.occ_cells) {
       S.items.push_back(c.code | kOccBit);
       S.grid[c.idx] = 0;

@@ -12,6 +12,8 @@ class OcTree;
 
 namespace explore {
 
+class TaskPool;
+
 // Defaults: DSVP / CMU environment (HongbiaoZ/dsv_planner dsvp_launch/config/octomap_*.yaml;
 // HongbiaoZ/autonomous_exploration_development_environment).
 struct MapParams {
@@ -52,6 +54,9 @@ class OccupancyMap {
   void insertScanReference(const Scan& scan);
   // Fast path: must give the same tree as insertScanReference.
   void insertScanFast(const Scan& scan);
+  // Threads the fast path may use for its ray traversal (1: none besides the caller's).
+  // The tree is the same for any count.
+  void setThreads(int threads);
 
   CellState state(const Eigen::Vector3d& p) const;
   // True when no occupied voxel lies on the segment a-b (unknown does not block).
@@ -74,6 +79,7 @@ class OccupancyMap {
   MapParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
   std::unique_ptr<Scratch> scratch_;
+  std::unique_ptr<TaskPool> pool_;  // null: one thread
   mutable double known_volume_ = 0.0;                 // cache of knownVolume()
   mutable std::size_t known_volume_size_ = SIZE_MAX;  // tree size it is valid for
 };

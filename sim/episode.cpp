@@ -187,6 +187,7 @@ class Episode {
     snapshots_ = renderer && config.episode.snapshot_every_s > 0;
     snapshot_every_ = snapshots_ ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz)) : 0;
     checkpoint_every_ = std::max(1L, std::lround(kCheckpointEvery_s * hz));
+    map_.setThreads(runThreads(options.threads));
   }
 
   EpisodeSummary run() {

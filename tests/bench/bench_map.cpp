@@ -204,12 +204,14 @@ RealWorld& realWorld(int i) {
 void BM_InsertWorld(benchmark::State& state) {
   RealWorld& w = realWorld(int(state.range(0)));
   const bool fast = state.range(1) != 0;
+  const int threads = int(state.range(2));
   Lidar lidar(*w.scene, w.lidar, 1);  // fresh seed: every repetition sees the same scans
   OccupancyMap prior(w.map);
   for (std::size_t i = 1; i < std::min<std::size_t>(5, w.poses.size()); ++i)
     prior.insertScanReference(lidar.scan(w.poses[i], 0.0));
   const Scan scan = lidar.scan(w.poses.at(0), 0.0);
   OccupancyMap m(w.map);
+  m.setThreads(threads);
   std::unique_ptr<octomap::OcTree> old;
   for (auto _ : state) {
     state.PauseTiming();
@@ -224,7 +226,8 @@ void BM_InsertWorld(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.counters["rays"] = double(scan.rays.size());
-  state.SetLabel(std::string(kWorlds[state.range(0)]) + (fast ? " fast" : " insertPointCloud"));
+  state.SetLabel(std::string(kWorlds[state.range(0)]) +
+                 (fast ? " fast, " + std::to_string(threads) + " thread(s)" : " insertPointCloud"));
 }
 
 // LocalView over 40 x 40 m around the start, from the scans of every candidate pose.
@@ -252,8 +255,10 @@ void BM_LocalViewWorld(benchmark::State& state) {
   state.SetLabel(std::string(kWorlds[state.range(0)]) + " 40x40 m");
 }
 
+// Arguments: world, fast path, threads (the reference path is one thread).
 BENCHMARK(BM_InsertWorld)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2}, {0}, {1}})
+    ->ArgsProduct({{0, 1, 2}, {1}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ComputeStatistics("min", minOf);

@@ -89,7 +89,11 @@ void addRandomRays(Scan& s, std::mt19937& rng, double res, int n) {
   }
 }
 
+// The fast path at 1, 2 and 3 threads (the ray traversal split across them) against
+// the library's insertPointCloud, node for node.
 TEST(OccupancyMap, FastInsertEqualsInsertPointCloudOnRandomScans) {
+  for (int threads : {1, 2, 3}) {
+  SCOPED_TRACE("threads " + std::to_string(threads));
   std::mt19937 rng(42);
   const double resolutions[] = {0.3, 0.35, 0.25, 0.2};
   for (int world = 0; world < 6; ++world) {
@@ -98,6 +102,7 @@ TEST(OccupancyMap, FastInsertEqualsInsertPointCloudOnRandomScans) {
     const double sx = usize(rng), sy = usize(rng);
     const std::vector<Box> boxes = boxRoom(sx, sy, 2.0 + world % 3, 3 + world, rng);
     OccupancyMap ref(params(res)), fast(params(res));
+    fast.setThreads(threads);
     std::uniform_real_distribution<double> ux(-sx / 2 + 0.5, sx / 2 - 0.5), uy(-sy / 2 + 0.5, sy / 2 - 0.5),
         ua(-0.2, 0.2), uyaw(-3.2, 3.2);
     for (int k = 0; k < 4; ++k) {
@@ -131,6 +136,7 @@ TEST(OccupancyMap, FastInsertEqualsInsertPointCloudOnRandomScans) {
       // Pruning changed the node count: this recomputes, so the next scan is incremental.
       EXPECT_GT(fast.knownVolume(), 0.0);
     }
+  }
   }
 }
 
