@@ -2,8 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -55,6 +60,16 @@ struct Reader {
   }
   void read(const YAML::Node& n, long long& out) const {
     out = scalar<long long>(n, "integer");
+  }
+  void read(const YAML::Node& n, std::uint64_t& out) const {
+    // Plain decimal digits only: yaml-cpp would take "-1" as 2^64 - 1.
+    if (!n.IsScalar()) fail("expected an integer in [0, 18446744073709551615]");
+    const std::string& t = n.Scalar();
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || t.find_first_not_of("0123456789") != std::string::npos)
+      fail("expected an integer in [0, 18446744073709551615], got '" + t + "'");
+    out = v;
   }
   void read(const YAML::Node& n, bool& out) const {
     out = scalar<bool>(n, "boolean (true/false)");
@@ -144,34 +159,68 @@ void applyNode(Config& config, const YAML::Node& root, const std::string& origin
     if (!a.known_sections.count(k)) throw ConfigError(origin + ": unknown section '" + k + "'");
 }
 
-// Writes a Config back as YAML.
+// The shortest text that reads back as exactly `v` (0.3, not 0.29999999999999999).
+std::string shortestNumber(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// A string as a YAML scalar: plain when it cannot be read as anything else, otherwise
+// double-quoted with escapes.
+std::string yamlString(const std::string& v) {
+  static const std::set<std::string> special = {"true", "false", "yes", "no", "on", "off", "null", "y", "n"};
+  std::string lower;
+  for (char c : v) lower += char(std::tolower(static_cast<unsigned char>(c)));
+  bool plain = !v.empty() && (std::isalpha(static_cast<unsigned char>(v[0])) || v[0] == '_' || v[0] == '/') &&
+               !special.count(lower);
+  for (char c : v)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || std::string("_./+-").find(c) != std::string::npos))
+      plain = false;
+  if (plain) return v;
+  std::string out = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\x%02x", static_cast<unsigned char>(c));
+      out += esc;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// Writes a Config back as YAML: `section:` then `  key: value` lines, in visit order.
 struct Emitter {
-  YAML::Emitter& out;
+  std::string& out;
   struct Fields {
-    YAML::Emitter& out;
+    std::string& out;
     template <class T>
     void operator()(const char* key, const T& field) {
-      out << YAML::Key << key << YAML::Value;
-      emit(field);
+      out += std::string("  ") + key + ": " + text(field) + "\n";
     }
-    void emit(double v) { out << v; }
-    void emit(int v) { out << v; }
-    void emit(long v) { out << v; }
-    void emit(long long v) { out << v; }
-    void emit(bool v) { out << (v ? "true" : "false"); }
-    void emit(const std::string& v) { out << v; }
-    void emit(const std::vector<double>& v) {
-      out << YAML::Flow << YAML::BeginSeq;
-      for (double d : v) out << d;
-      out << YAML::EndSeq;
+    static std::string text(double v) { return shortestNumber(v); }
+    static std::string text(int v) { return std::to_string(v); }
+    static std::string text(long v) { return std::to_string(v); }
+    static std::string text(long long v) { return std::to_string(v); }
+    static std::string text(std::uint64_t v) { return std::to_string(v); }
+    static std::string text(bool v) { return v ? "true" : "false"; }
+    static std::string text(const std::string& v) { return yamlString(v); }
+    static std::string text(const std::vector<double>& v) {
+      std::string s = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + shortestNumber(v[i]);
+      return s + "]";
     }
   };
   template <class P>
   void section(const char* name, P& params) {
-    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    out += std::string(name) + ":\n";
     Fields f{out};
     params.visit(f);
-    out << YAML::EndMap;
   }
 };
 
@@ -435,32 +484,57 @@ std::string sourceRoot() {
   return EXPLORE_DEFAULT_ROOT;
 }
 
-Config loadRunConfig(const std::string& world_name, const std::string& detector,
-                     const std::vector<std::string>& user_files, const std::vector<std::string>& sets) {
+std::vector<std::string> configProfiles() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(sourceRoot() + "/config/worlds", ec))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Config loadRunConfig(const std::string& profile, const std::string& detector,
+                     const std::vector<std::string>& user_files, const std::vector<std::string>& sets,
+                     std::vector<std::string>* layers) {
   Config c;
-  const std::string root = sourceRoot() + "/config/";
-  applyConfigFile(c, root + "base.yaml");
-  if (fileExists(root + "worlds/" + world_name + ".yaml")) applyConfigFile(c, root + "worlds/" + world_name + ".yaml");
-  if (fileExists(root + "detectors/" + detector + ".yaml"))
-    applyConfigFile(c, root + "detectors/" + detector + ".yaml");
+  std::vector<std::string> applied;
+  const std::string root = sourceRoot() + "/";
+  const auto layer = [&](const std::string& rel) {
+    applyConfigFile(c, root + rel);
+    applied.push_back(rel);
+  };
+  layer("config/base.yaml");
+  if (!profile.empty()) {
+    if (!fileExists(root + "config/worlds/" + profile + ".yaml")) {
+      std::string known;
+      for (const auto& p : configProfiles()) known += (known.empty() ? "" : ", ") + p;
+      throw ConfigError("profile '" + profile + "': no such config profile (config/worlds/" + profile +
+                        ".yaml; there are: " + known + ")");
+    }
+    layer("config/worlds/" + profile + ".yaml");
+  }
+  if (fileExists(root + "config/detectors/" + detector + ".yaml")) layer("config/detectors/" + detector + ".yaml");
   std::string origin = "config";
   for (const auto& f : user_files) {
     applyConfigFile(c, f);
+    applied.push_back(f);
     origin = f;
   }
-  for (const auto& s : sets) applyConfigSet(c, s);
+  for (const auto& s : sets) {
+    applyConfigSet(c, s);
+    applied.push_back("--set " + s);
+  }
   if (!sets.empty()) origin += " (with --set)";
   validateConfig(c, origin);
+  if (layers) *layers = applied;
   return c;
 }
 
 std::string configToYaml(const Config& config) {
-  YAML::Emitter out;
-  out << YAML::BeginMap;
+  std::string out;
   Emitter e{out};
   const_cast<Config&>(config).visit(e);
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  return out;
 }
 
 }  // namespace explore

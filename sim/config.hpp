@@ -14,6 +14,7 @@
 #include "sim/vehicle.hpp"
 #include "sim/world.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,7 +74,24 @@ struct RenderParams {
   }
 };
 
+// What the run is of. config.yaml records it, so that `explore run --config
+// DIR/config.yaml --out NEW` reruns a run by itself; --world, --detector and --seed
+// override it.
+struct RunParams {
+  std::string world;           // a shipped world's name, or the absolute path of a world file ("": none)
+  std::string detector;        // ada | dsvp | ada-window | ada-sampling ("": none)
+  std::uint64_t seed = 1;      // the run seed, 0..2^64-1
+
+  template <class V>
+  void visit(V& v) {
+    v("world", world);
+    v("detector", detector);
+    v("seed", seed);
+  }
+};
+
 struct Config {
+  RunParams run;
   LidarParams lidar;
   VehicleParams vehicle;
   MapParams map;
@@ -92,6 +110,7 @@ struct Config {
 
   template <class V>
   void visit(V& v) {
+    v.section("run", run);
     v.section("lidar", lidar);
     v.section("vehicle", vehicle);
     v.section("map", map);
@@ -129,11 +148,17 @@ void validateConfig(const Config& config, const std::string& origin);
 // allocates anything for it.
 void validateConfigForWorld(const Config& config, const World& world, const std::string& origin);
 
-// The layered config of a run: config/base.yaml, config/worlds/<world>.yaml,
-// config/detectors/<detector>.yaml (each if present), then user files, then --set.
-Config loadRunConfig(const std::string& world_name, const std::string& detector,
+// The layered config of a run: config/base.yaml, config/worlds/<profile>.yaml (the
+// profile a world file names with its `profile` key; "" = none, and a profile without
+// its file is a ConfigError), config/detectors/<detector>.yaml (if present), then user
+// files, then --set. `layers`, when given, receives what was applied, in order
+// ("config/base.yaml", ..., the user files as given, "--set KEY=VALUE").
+Config loadRunConfig(const std::string& profile, const std::string& detector,
                      const std::vector<std::string>& user_files,
-                     const std::vector<std::string>& sets);
+                     const std::vector<std::string>& sets, std::vector<std::string>* layers = nullptr);
+
+// The config profiles there are: the names of config/worlds/*.yaml, sorted.
+std::vector<std::string> configProfiles();
 
 std::string configToYaml(const Config& config);
 

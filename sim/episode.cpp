@@ -114,35 +114,48 @@ class SeenVoxels {
   std::vector<float> first_seen_;
 };
 
-// The CMU metrics of a run: explored volume (every hit, any range), the part of it
-// inside the world's bounds against the ground truth (coverage), and distance.
+// The CMU metrics of a run: explored volume (every hit, any range; split by whether
+// the voxel's centre lies inside the world's bounds), coverage of the ground truth
+// (SurfaceCoverage) and distance.
 class Scoring {
  public:
+  // A hit observes a ground-truth voxel within 1 mm + 4 sigma of the range noise of it.
+  static double tolerance(const Config& config) { return 0.001 + 4.0 * config.lidar.noise_sigma; }
+
   // Dense over the mesh's extent (every hit lies on the mesh), same counts as a hash set.
-  explicit Scoring(const World& world)
+  Scoring(const World& world, const Config& config)
       : bounds_(world.bounds),
-        ground_truth_m3_(groundTruthSurfaceVolume(world)),
-        explored_(0.5, world.mesh.bounds()),
-        in_bounds_(0.5, world.mesh.bounds()) {}
+        explored_(kVoxel, world.mesh.bounds()),
+        coverage_(groundTruthVoxels(world, kVoxel), kVoxel, tolerance(config)) {}
 
   void addScan(const Scan& scan) {
-    explored_.addScan(scan);
-    for (const ScanRay& r : scan.rays)
-      if (r.hit && bounds_.contains(r.p_world.cast<double>())) in_bounds_.addPoint(r.p_world);
+    for (const ScanRay& r : scan.rays) {
+      if (!r.hit) continue;
+      if (explored_.addPoint(r.p_world)) {
+        const Eigen::Vector3d centre =
+            ((r.p_world.cast<double>() / kVoxel).array().floor() + 0.5).matrix() * kVoxel;
+        ++(bounds_.contains(centre) ? in_bounds_ : out_of_bounds_);
+      }
+      coverage_.addPoint(r.p_world);
+    }
   }
   void addPosition(const Eigen::Vector3d& p) { travel_.update(p); }
 
-  double groundTruth() const { return ground_truth_m3_; }
+  double groundTruth() const { return volume(coverage_.groundTruthVoxels()); }
   double explored() const { return explored_.volume(); }
-  double inBounds() const { return in_bounds_.volume(); }
-  double coverage() const { return ground_truth_m3_ > 0 ? in_bounds_.volume() / ground_truth_m3_ : 0; }
+  double inBounds() const { return volume(in_bounds_); }
+  double outOfBounds() const { return volume(out_of_bounds_); }
+  double observedGroundTruth() const { return volume(coverage_.observedVoxels()); }
+  double coverage() const { return coverage_.coverage(); }
   double traveled() const { return travel_.distance(); }
 
  private:
+  static constexpr double kVoxel = 0.5;  // m, the CMU metric's voxel
+  static double volume(std::size_t voxels) { return double(voxels) * kVoxel * kVoxel * kVoxel; }
   Eigen::AlignedBox3d bounds_;
-  double ground_truth_m3_;
   ExploredVolume explored_;
-  ExploredVolume in_bounds_;
+  std::size_t in_bounds_ = 0, out_of_bounds_ = 0;  // explored voxels by where their centre lies
+  SurfaceCoverage coverage_;
   TravelDistance travel_;
 };
 
@@ -163,11 +176,12 @@ class Episode {
         lidar_(scene_, config.lidar, deriveSeed(options.seed, kLidarSeedStream)),
         vehicle_(world.mesh, world.start, config.vehicle),
         map_(config.map),
-        scoring_(world) {
+        scoring_(world, config) {
     sum_.world = world.name;
     sum_.detector = options.detector;
     sum_.seed = options.seed;
     sum_.duration_s = config.episode.duration_s;
+    sum_.config_layers = options.config_layers;
     sum_.ground_truth_volume_m3 = scoring_.groundTruth();
     // Fell off the geometry (or through it): beyond the mesh's extent by 2 m.
     outer_ = world.mesh.bounds();
@@ -185,7 +199,7 @@ class Episode {
   }
 
   EpisodeSummary run() {
-    recorder_.writeConfig(config_);
+    recorder_.writeConfig(config_, options_.config_layers);
     checkpoint();  // status `running` from the start
     sum_.status = "timeout";
     sum_.reason = "duration reached";
@@ -363,6 +377,8 @@ class Episode {
     s.explored_volume_m3 = scoring_.explored();
     s.known_volume_m3 = map_.knownVolume();
     s.explored_in_bounds_m3 = scoring_.inBounds();
+    s.explored_out_of_bounds_m3 = scoring_.outOfBounds();
+    s.observed_ground_truth_m3 = scoring_.observedGroundTruth();
     s.coverage = scoring_.coverage();
     s.traveled_m = scoring_.traveled();
     s.efficiency_m3_per_s = s.sim_time_s > 0 ? s.explored_volume_m3 / s.sim_time_s : 0;

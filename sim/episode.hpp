@@ -38,6 +38,9 @@ struct EpisodeOptions {
   // The signal that set `interrupt`: SIGTERM ends as `terminated`, anything else as
   // `interrupted` (null: interrupted).
   const std::atomic<int>* stop_signal = nullptr;
+  // The config layers the run's config came from (loadRunConfig's `layers`), recorded
+  // in config.yaml's header and summary.json.
+  std::vector<std::string> config_layers;
 };
 // Duration, planning period and snapshot period come from config.episode.
 
@@ -61,11 +64,15 @@ struct EpisodeSummary {
   double sim_time_s = 0;
   double wall_time_s = 0;
   double real_time_factor = 0;
-  double explored_volume_m3 = 0;
+  double explored_volume_m3 = 0;     // the CMU metric: 0.5 m voxels of every hit, anywhere
   double known_volume_m3 = 0;
-  double ground_truth_volume_m3 = 0;
-  double explored_in_bounds_m3 = 0;  // explored volume of hits inside the world bounds
-  double coverage = 0;               // explored_in_bounds_m3 / ground_truth_volume_m3
+  double ground_truth_volume_m3 = 0;  // groundTruthSurfaceVolume of the world
+  // explored_volume_m3 split by where each voxel's centre lies: inside the world's
+  // bounds or outside them (the two add up to explored_volume_m3).
+  double explored_in_bounds_m3 = 0;
+  double explored_out_of_bounds_m3 = 0;
+  double observed_ground_truth_m3 = 0;  // the ground-truth voxels hits have observed (SurfaceCoverage)
+  double coverage = 0;                  // observed_ground_truth_m3 / ground_truth_volume_m3, in [0, 1]
   double traveled_m = 0;
   double efficiency_m3_per_s = 0;
   long scans = 0;
@@ -81,6 +88,7 @@ struct EpisodeSummary {
   std::vector<Eigen::Vector3d> frontiers_left;   // remembered frontier nodes not visited at the end
   std::vector<Eigen::Vector3d> abandoned_goals;  // goals given up (blacklisted) during the run
   long safety_vetoes = 0;  // physics steps whose command the safety layer replaced
+  std::vector<std::string> config_layers;  // the config files and --set applied, in order (Config::layers)
   std::string status;  // running (while it runs) | complete | stuck | timeout | interrupted | terminated | error
   std::string reason;  // why the run ended, one line
   StageTimes stages;

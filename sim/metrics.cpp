@@ -1,5 +1,6 @@
 #include "sim/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -37,8 +38,8 @@ ExploredVolume::ExploredVolume(double voxel, const Eigen::AlignedBox3d& box) : v
   bits_.assign(static_cast<std::size_t>((cells + 63) / 64), 0);
 }
 
-void ExploredVolume::addPoint(const Eigen::Vector3f& p) {
-  if (!p.allFinite()) return;
+bool ExploredVolume::addPoint(const Eigen::Vector3f& p) {
+  if (!p.allFinite()) return false;
   const double inv = 1.0 / voxel_;
   const std::int64_t ix = std::int64_t(std::floor(p.x() * inv)), iy = std::int64_t(std::floor(p.y() * inv)),
                      iz = std::int64_t(std::floor(p.z() * inv));
@@ -47,14 +48,85 @@ void ExploredVolume::addPoint(const Eigen::Vector3f& p) {
     const std::uint64_t bit = static_cast<std::uint64_t>((dz * n_[1] + dy) * n_[0] + dx);
     std::uint64_t& word = bits_[bit >> 6];
     const std::uint64_t m = std::uint64_t(1) << (bit & 63);
-    dense_count_ += (word & m) == 0;
+    const bool added = (word & m) == 0;
+    dense_count_ += added;
     word |= m;
-    return;
+    return added;
   }
-  keys_.insert(packVoxel(ix, iy, iz));
+  return keys_.insert(packVoxel(ix, iy, iz)).second;
 }
 
 double ExploredVolume::volume() const { return voxel_ * voxel_ * voxel_ * double(voxels()); }
+
+SurfaceCoverage::SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, double voxel, double tolerance)
+    : voxel_(voxel), tolerance_(std::max(0.0, tolerance)) {
+  if (ground_truth.empty()) return;
+  VoxelIndex lo = ground_truth.front(), hi = ground_truth.front();
+  for (const VoxelIndex& k : ground_truth) {
+    lo = lo.cwiseMin(k);
+    hi = hi.cwiseMax(k);
+  }
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) cells *= double(hi[a] - lo[a] + 1);
+  dense_ = cells <= double(1L << 28);
+  if (dense_) {
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = lo[a];
+      n_[a] = hi[a] - lo[a] + 1;
+    }
+    state_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), 0);
+  }
+  for (const VoxelIndex& k : ground_truth) {
+    if (dense_) {
+      std::uint8_t& s = state_[static_cast<std::size_t>(((k.z() - lo_[2]) * n_[1] + (k.y() - lo_[1])) * n_[0] +
+                                                        (k.x() - lo_[0]))];
+      ground_truth_ += (s & 1) == 0;
+      s |= 1;
+    } else {
+      ground_truth_ += gt_keys_.insert(packVoxel(k.x(), k.y(), k.z())).second;
+    }
+  }
+}
+
+int SurfaceCoverage::state(long x, long y, long z) const {
+  if (dense_) {
+    const long dx = x - lo_[0], dy = y - lo_[1], dz = z - lo_[2];
+    if (dx < 0 || dy < 0 || dz < 0 || dx >= n_[0] || dy >= n_[1] || dz >= n_[2]) return 0;
+    return state_[static_cast<std::size_t>((dz * n_[1] + dy) * n_[0] + dx)];
+  }
+  const std::uint64_t k = packVoxel(x, y, z);
+  return gt_keys_.count(k) ? (observed_keys_.count(k) ? 3 : 1) : 0;
+}
+
+void SurfaceCoverage::observe(long x, long y, long z) {
+  if (state(x, y, z) != 1) return;  // not ground truth, or observed already
+  ++observed_;
+  if (dense_)
+    state_[static_cast<std::size_t>(((z - lo_[2]) * n_[1] + (y - lo_[1])) * n_[0] + (x - lo_[0]))] = 3;
+  else
+    observed_keys_.insert(packVoxel(x, y, z));
+}
+
+void SurfaceCoverage::addPoint(const Eigen::Vector3f& p) {
+  if (!p.allFinite() || ground_truth_ == 0) return;
+  long k[3], lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const double c = double(p[a]);
+    if (!(std::abs(c) < 1e12)) return;
+    k[a] = long(std::floor(c / voxel_));
+    lo[a] = long(std::floor((c - tolerance_) / voxel_));
+    hi[a] = long(std::floor((c + tolerance_) / voxel_));
+  }
+  // A hit in a ground-truth voxel observes that voxel; one in any other voxel observes
+  // the ground-truth voxels within the tolerance of it (the surface it measured).
+  if (state(k[0], k[1], k[2]) != 0) {
+    observe(k[0], k[1], k[2]);
+    return;
+  }
+  for (long z = lo[2]; z <= hi[2]; ++z)
+    for (long y = lo[1]; y <= hi[1]; ++y)
+      for (long x = lo[0]; x <= hi[0]; ++x) observe(x, y, z);
+}
 
 void TravelDistance::update(const Eigen::Vector3d& p) {
   if (!has_last_) {

@@ -2,6 +2,7 @@
 // Ground-truth scoring of a run, exactly as the CMU environment computes it.
 #include "detector/types.hpp"
 #include "sim/checked_file.hpp"
+#include "sim/world.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -19,7 +20,8 @@ class ExploredVolume {
   // for speed; points outside it fall back to the hash set.
   ExploredVolume(double voxel, const Eigen::AlignedBox3d& dense_box);
   void addScan(const Scan& scan);
-  void addPoint(const Eigen::Vector3f& p);
+  // True when p's voxel was not explored before.
+  bool addPoint(const Eigen::Vector3f& p);
   double volume() const;  // voxel^3 x occupied voxels
   std::size_t voxels() const { return keys_.size() + dense_count_; }
 
@@ -30,6 +32,34 @@ class ExploredVolume {
   std::int64_t lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
   std::vector<std::uint64_t> bits_;
   std::size_t dense_count_ = 0;
+};
+
+// Coverage of the ground truth: |ground-truth voxels observed| / |ground-truth voxels|,
+// never above 1 by construction. A hit observes the ground-truth voxels within
+// the voxel it lies in when that is ground truth, otherwise the ground-truth voxels
+// within `tolerance` of it: a surface exactly on a voxel face, whose hits fall on either
+// side of it by rounding and range noise, is observed although the ground truth counts
+// it in one voxel only. Explored voxels that are not ground truth never count as such.
+class SurfaceCoverage {
+ public:
+  // `ground_truth`: groundTruthVoxels of the world at `voxel` (each once).
+  SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, double voxel, double tolerance);
+  void addPoint(const Eigen::Vector3f& p);
+  std::size_t groundTruthVoxels() const { return ground_truth_; }
+  std::size_t observedVoxels() const { return observed_; }
+  double coverage() const { return ground_truth_ > 0 ? double(observed_) / double(ground_truth_) : 0.0; }
+
+ private:
+  int state(long x, long y, long z) const;  // 0 not ground truth, 1 not yet observed, 3 observed
+  void observe(long x, long y, long z);
+  double voxel_, tolerance_;
+  std::size_t ground_truth_ = 0, observed_ = 0;
+  // Two bits per voxel of the ground truth's index box [lo, lo + n): ground truth, observed.
+  long lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
+  std::vector<std::uint8_t> state_;
+  // Beyond 256 M cells of that box: hash sets instead.
+  std::unordered_set<std::uint64_t> gt_keys_, observed_keys_;
+  bool dense_ = false;
 };
 
 // 3D path length, accumulated in steps of at least `step` metres (CMU: 0.2 m).

@@ -2,6 +2,7 @@
 
 #include "sim/checked_file.hpp"
 
+#include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
 
 #include <cmath>
@@ -28,79 +29,65 @@ std::string num(double v, int precision = 4) {
   return buf;
 }
 
-std::string jsonNum(double v, int precision = 4) { return std::isfinite(v) ? num(v, precision) : "null"; }
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+// A number rounded to `digits` decimals (JSON null when not finite); nlohmann-json
+// writes it as the shortest text that reads back exactly.
+nlohmann::ordered_json rounded(double v, int digits) {
+  if (!std::isfinite(v)) return nullptr;
+  const double scale = std::pow(10.0, digits);
+  const double r = std::round(v * scale) / scale;
+  return std::isfinite(r) ? r : v;
 }
 
 }  // namespace
 
 std::string summaryToJson(const EpisodeSummary& s) {
-  std::ostringstream o;
-  o << "{\n";
-  o << "  \"world\": " << jsonString(s.world) << ",\n";
-  o << "  \"detector\": " << jsonString(s.detector) << ",\n";
-  o << "  \"seed\": " << s.seed << ",\n";
-  o << "  \"duration_s\": " << jsonNum(s.duration_s, 3) << ",\n";
-  o << "  \"sim_time_s\": " << jsonNum(s.sim_time_s, 3) << ",\n";
-  o << "  \"wall_time_s\": " << jsonNum(s.wall_time_s, 3) << ",\n";
-  o << "  \"real_time_factor\": " << jsonNum(s.real_time_factor, 2) << ",\n";
-  o << "  \"explored_volume_m3\": " << jsonNum(s.explored_volume_m3, 3) << ",\n";
-  o << "  \"known_volume_m3\": " << jsonNum(s.known_volume_m3, 3) << ",\n";
-  o << "  \"ground_truth_volume_m3\": " << jsonNum(s.ground_truth_volume_m3, 3) << ",\n";
-  o << "  \"explored_in_bounds_m3\": " << jsonNum(s.explored_in_bounds_m3, 3) << ",\n";
-  o << "  \"coverage\": " << jsonNum(s.coverage, 5) << ",\n";
-  o << "  \"traveled_m\": " << jsonNum(s.traveled_m, 3) << ",\n";
-  o << "  \"efficiency_m3_per_s\": " << jsonNum(s.efficiency_m3_per_s, 4) << ",\n";
-  o << "  \"scans\": " << s.scans << ",\n";
-  o << "  \"windows\": " << s.windows << ",\n";
-  o << "  \"mean_attempts_per_window\": " << jsonNum(s.mean_attempts_per_window, 2) << ",\n";
-  o << "  \"mean_successes_per_window\": " << jsonNum(s.mean_successes_per_window, 2) << ",\n";
-  o << "  \"mean_window_ms\": " << jsonNum(s.mean_window_ms, 3) << ",\n";
-  o << "  \"mean_window_cpu_ms\": " << jsonNum(s.mean_window_cpu_ms, 3) << ",\n";
-  o << "  \"mean_planner_ms\": " << jsonNum(s.mean_planner_ms, 3) << ",\n";
-  o << "  \"collisions\": " << s.collisions << ",\n";
-  o << "  \"collision_times_s\": [";
-  for (size_t i = 0; i < s.collision_times_s.size(); ++i) o << (i ? ", " : "") << num(s.collision_times_s[i], 3);
-  o << "],\n";
-  o << "  \"goals_abandoned\": " << s.goals_abandoned << ",\n";
+  nlohmann::ordered_json j;
+  j["world"] = s.world;
+  j["detector"] = s.detector;
+  j["seed"] = s.seed;
+  j["duration_s"] = rounded(s.duration_s, 3);
+  j["sim_time_s"] = rounded(s.sim_time_s, 3);
+  j["wall_time_s"] = rounded(s.wall_time_s, 3);
+  j["real_time_factor"] = rounded(s.real_time_factor, 2);
+  j["explored_volume_m3"] = rounded(s.explored_volume_m3, 3);
+  j["known_volume_m3"] = rounded(s.known_volume_m3, 3);
+  j["ground_truth_volume_m3"] = rounded(s.ground_truth_volume_m3, 3);
+  j["explored_in_bounds_m3"] = rounded(s.explored_in_bounds_m3, 3);
+  j["explored_out_of_bounds_m3"] = rounded(s.explored_out_of_bounds_m3, 3);
+  j["observed_ground_truth_m3"] = rounded(s.observed_ground_truth_m3, 3);
+  j["coverage"] = rounded(s.coverage, 5);
+  j["traveled_m"] = rounded(s.traveled_m, 3);
+  j["efficiency_m3_per_s"] = rounded(s.efficiency_m3_per_s, 4);
+  j["scans"] = s.scans;
+  j["windows"] = s.windows;
+  j["mean_attempts_per_window"] = rounded(s.mean_attempts_per_window, 2);
+  j["mean_successes_per_window"] = rounded(s.mean_successes_per_window, 2);
+  j["mean_window_ms"] = rounded(s.mean_window_ms, 3);
+  j["mean_window_cpu_ms"] = rounded(s.mean_window_cpu_ms, 3);
+  j["mean_planner_ms"] = rounded(s.mean_planner_ms, 3);
+  j["collisions"] = s.collisions;
+  j["collision_times_s"] = nlohmann::ordered_json::array();
+  for (double t : s.collision_times_s) j["collision_times_s"].push_back(rounded(t, 3));
+  j["goals_abandoned"] = s.goals_abandoned;
   const auto points = [&](const char* key, const std::vector<Eigen::Vector3d>& v) {  // [[x, y, z], ...]
-    o << "  \"" << key << "\": " << v.size() << ",\n  \"" << key << "_xyz\": [";
-    for (size_t i = 0; i < v.size(); ++i)
-      o << (i ? ", " : "") << "[" << num(v[i].x(), 2) << ", " << num(v[i].y(), 2) << ", " << num(v[i].z(), 2) << "]";
-    o << "],\n";
+    j[key] = v.size();
+    nlohmann::ordered_json xyz = nlohmann::ordered_json::array();
+    for (const Eigen::Vector3d& p : v) xyz.push_back({rounded(p.x(), 2), rounded(p.y(), 2), rounded(p.z(), 2)});
+    j[std::string(key) + "_xyz"] = xyz;
   };
   points("frontiers_left", s.frontiers_left);
   points("abandoned_goals", s.abandoned_goals);
-  o << "  \"safety_vetoes\": " << s.safety_vetoes << ",\n";
-  o << "  \"status\": " << jsonString(s.status) << ",\n";
-  o << "  \"reason\": " << jsonString(s.reason) << ",\n";
+  j["safety_vetoes"] = s.safety_vetoes;
+  j["config_layers"] = s.config_layers;
+  j["status"] = s.status;
+  j["reason"] = s.reason;
   const StageTimes& t = s.stages;
-  o << "  \"stage_wall_s\": {\"physics\": " << jsonNum(t.physics, 3) << ", \"lidar\": " << jsonNum(t.lidar, 3)
-    << ", \"map_insert\": " << jsonNum(t.map_insert, 3) << ", \"metrics\": " << jsonNum(t.metrics, 3)
-    << ", \"view\": " << jsonNum(t.view, 3) << ", \"detector\": " << jsonNum(t.detector, 3)
-    << ", \"planner\": " << jsonNum(t.planner, 3) << ", \"snapshot\": " << jsonNum(t.snapshot, 3) << "}\n";
-  o << "}\n";
-  return o.str();
+  j["stage_wall_s"] = {{"physics", rounded(t.physics, 3)},       {"lidar", rounded(t.lidar, 3)},
+                       {"map_insert", rounded(t.map_insert, 3)}, {"metrics", rounded(t.metrics, 3)},
+                       {"view", rounded(t.view, 3)},             {"detector", rounded(t.detector, 3)},
+                       {"planner", rounded(t.planner, 3)},       {"snapshot", rounded(t.snapshot, 3)}};
+  // Bytes that are not UTF-8 (a world's name may hold any) are replaced, not fatal.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string snapshotName(ViewKind view, double time_s) {
@@ -155,8 +142,16 @@ RunRecorder::RunRecorder(const std::string& dir)
 
 std::string RunRecorder::path(const char* name) const { return (fs::path(dir_) / name).string(); }
 
-void RunRecorder::writeConfig(const Config& config) {
-  writeFileAtomically(path("config.yaml"), configToYaml(config));
+void RunRecorder::writeConfig(const Config& config, const std::vector<std::string>& layers) {
+  std::string header = "# The effective config of this run: explore run --config THIS_FILE --out DIR reruns it.\n";
+  if (!layers.empty()) header += "# Made from these layers, in order:\n";
+  for (const std::string& l : layers) {
+    std::string line = l;
+    for (char& c : line)
+      if (c == '\n' || c == '\r') c = ' ';
+    header += "#   " + line + "\n";
+  }
+  writeFileAtomically(path("config.yaml"), header + configToYaml(config));
 }
 
 void RunRecorder::metricsRow(double t, double explored_m3, double known_m3, double coverage, double traveled_m,

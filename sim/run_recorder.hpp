@@ -24,7 +24,8 @@ class RunRecorder {
   // Creates the CSVs (with their headers) in `dir`, which must exist.
   explicit RunRecorder(const std::string& dir);
 
-  void writeConfig(const Config& config);
+  // config.yaml: a comment naming the layers it was made from, then configToYaml.
+  void writeConfig(const Config& config, const std::vector<std::string>& layers = {});
   // One row per scan.
   void metricsRow(double time_s, double explored_m3, double known_m3, double coverage, double traveled_m,
                   double runtime_ms);

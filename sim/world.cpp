@@ -525,13 +525,23 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
                    std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) r.fail("", "expected a mapping of name, description, bounds, start, items");
-  r.checkKeys(root, {"name", "description", "bounds", "start", "items"}, "");
+  r.checkKeys(root, {"name", "description", "profile", "bounds", "start", "items"}, "");
 
   World w;
   w.source_path = path;
   w.name = r.string(r.require(root, "name", ""), "name");
   if (w.name.empty()) r.fail("name", "must not be empty");
   if (root["description"]) w.description = r.string(root["description"], "description");
+  if (root["profile"]) {
+    w.profile = r.string(root["profile"], "profile");
+    const std::vector<std::string> known = configProfiles();
+    if (std::find(known.begin(), known.end(), w.profile) == known.end()) {
+      std::string list;
+      for (const auto& p : known) list += (list.empty() ? "" : ", ") + p;
+      r.fail("profile", "unknown config profile '" + w.profile + "' (no config/worlds/" + w.profile +
+                            ".yaml; there are: " + list + ")");
+    }
+  }
 
   const YAML::Node b = r.require(root, "bounds", "");
   r.checkKeys(b, {"min", "max"}, "bounds");
@@ -640,7 +650,7 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
 
 }  // namespace
 
-double groundTruthSurfaceVolume(const World& world, double voxel) {
+std::vector<VoxelIndex> groundTruthVoxels(const World& world, double voxel) {
   // Voxel k covers [k v, (k+1) v) on each axis, like floor(p / v) in the metric: the box
   // tested is closed, shrunk by a hair on its upper sides, so a floor at z = 0 counts once.
   const double eps = 1e-7 * voxel;
@@ -655,13 +665,13 @@ double groundTruthSurfaceVolume(const World& world, double voxel) {
   // Only voxels the mesh can touch matter, so the bounds are first clipped to the
   // mesh's box (in double: bounds may be huge, and a long cannot hold every double).
   const auto& mesh = world.mesh;
-  if (mesh.triangles.empty()) return 0;
+  if (mesh.triangles.empty()) return {};
   const Eigen::AlignedBox3d mesh_box = mesh.bounds();
   Eigen::Matrix<long, 3, 1> kmin, kmax;
   for (int a = 0; a < 3; ++a) {
     const double lo = std::max(std::ceil(bmin[a] / voxel - 0.5), std::floor(mesh_box.min()[a] / voxel) - 1);
     const double hi = std::min(std::floor(bmax[a] / voxel - 0.5), std::floor(mesh_box.max()[a] / voxel) + 1);
-    if (!(lo <= hi) || !(std::abs(lo) < 1e15) || !(std::abs(hi) < 1e15)) return 0;
+    if (!(lo <= hi) || !(std::abs(lo) < 1e15) || !(std::abs(hi) < 1e15)) return {};
     kmin[a] = static_cast<long>(lo);
     kmax[a] = static_cast<long>(hi);
   }
@@ -682,7 +692,17 @@ double groundTruthSurfaceVolume(const World& world, double voxel) {
           if (geom::triangleBoxOverlap(centre, half, a, b, c)) keys.insert(key(x, y, z));
         }
   }
-  return static_cast<double>(keys.size()) * voxel * voxel * voxel;
+  std::vector<std::uint64_t> sorted(keys.begin(), keys.end());
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<VoxelIndex> out;
+  out.reserve(sorted.size());
+  const auto unpack = [](std::uint64_t k, int shift) { return long((k >> shift) & ((1ULL << 21) - 1)) - (1L << 20); };
+  for (std::uint64_t k : sorted) out.emplace_back(unpack(k, 42), unpack(k, 21), unpack(k, 0));
+  return out;
+}
+
+double groundTruthSurfaceVolume(const World& world, double voxel) {
+  return static_cast<double>(groundTruthVoxels(world, voxel).size()) * voxel * voxel * voxel;
 }
 
 }  // namespace explore

@@ -46,6 +46,9 @@ struct WorldItem {
 struct World {
   std::string name;
   std::string description;
+  // The config profile the file names (`profile: forest` -> config/worlds/forest.yaml
+  // layered over config/base.yaml); "" = none, the run gets base.yaml's settings.
+  std::string profile;
   std::string source_path;          // the YAML file it came from
   Eigen::AlignedBox3d bounds;       // exploration bounds
   Pose start;                       // ground contact of the vehicle at the start (z on the ground)
@@ -68,8 +71,14 @@ World loadWorld(const std::string& name_or_path, const Limits& limits = Limits()
 World parseWorld(const std::string& text, const std::string& path, const Limits& limits = Limits());
 std::string resolveWorldPath(const std::string& name_or_path);
 
-// Ground-truth surface volume: 0.125 m^3 x number of 0.5 m voxels (inside bounds)
-// that the world's surfaces touch - the most the explored-volume metric could reach.
+// Voxel indices (ix, iy, iz): voxel k covers [k v, (k+1) v) on each axis, floor(p / v).
+using VoxelIndex = Eigen::Matrix<long, 3, 1>;
+
+// The ground-truth surface voxels: the `voxel`-sized voxels whose centres lie inside
+// the bounds and that the world's surfaces touch (each once, sorted by x, then y, then z). A
+// surface lying exactly on a voxel boundary counts in the voxel above it only.
+std::vector<VoxelIndex> groundTruthVoxels(const World& world, double voxel = 0.5);
+// Ground-truth surface volume: voxel^3 x groundTruthVoxels - the denominator of coverage.
 double groundTruthSurfaceVolume(const World& world, double voxel = 0.5);
 
 }  // namespace explore

@@ -10,7 +10,7 @@ EXPLORE_BUILD="${EXPLORE_BUILD_DIR:-$EXPLORE_ROOT/build}"
 EXPLORE_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev liboctomap-dev octomap-tools libembree-dev libbullet-dev
-  libyaml-cpp-dev libosmesa6-dev libnanoflann-dev libcli11-dev
+  libyaml-cpp-dev nlohmann-json3-dev libosmesa6-dev libnanoflann-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libassimp-dev
   python3 python3-matplotlib python3-numpy ffmpeg
 )

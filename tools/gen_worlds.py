@@ -60,6 +60,7 @@ class World:
         out = HEADER
         out += "name: %s\n" % self.name
         out += "description: \"%s\"\n" % self.description
+        out += "profile: %s\n" % self.name  # config/worlds/NAME.yaml, layered over config/base.yaml
         out += "bounds: {min: %s, max: %s}\n" % (vec(bounds[0]), vec(bounds[1]))
         out += "start: {" + ", ".join("%s: %s" % (k, num(v)) for k, v in start.items()) + "}\n"
         out += "items:\n" + "".join(self.items)

@@ -122,7 +122,7 @@ const Recording& recording(const std::string& name) {
   slot = std::make_unique<Recording>();
   Recording& rec = *slot;
   rec.world = loadWorld(name);
-  rec.config = loadRunConfig(name, "ada", {}, {});
+  rec.config = loadRunConfig(rec.world.profile, "ada", {}, {});
   const Config& c = rec.config;
   RayScene scene(rec.world);  // as the episode traces it
   Lidar lidar(scene, c.lidar, kSeed);

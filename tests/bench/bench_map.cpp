@@ -172,7 +172,7 @@ RealWorld& realWorld(int i) {
   slot = std::make_unique<RealWorld>();
   RealWorld& w = *slot;
   w.world = loadWorld(kWorlds[i]);
-  const Config cfg = loadRunConfig(kWorlds[i], "ada", {}, {});
+  const Config cfg = loadRunConfig(w.world.profile, "ada", {}, {});
   w.map = cfg.map;
   w.scene = std::make_unique<RayScene>(w.world);  // as the episode traces it
   w.lidar = cfg.lidar;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -53,6 +55,51 @@ TEST(Config, FileOverridesAndRoundTrips) {
   Config d;
   applyConfigFile(d, writeTemp("cfg_rt.yaml", configToYaml(c)));
   EXPECT_EQ(configToYaml(c), configToYaml(d));
+}
+
+TEST(Config, NumbersAreWrittenAsTheShortestTextThatReadsBackExactly) {
+  Config c;
+  c.planner.merge_radius = 0.3;
+  c.gain.radius = 0.1 + 0.2;  // 0.30000000000000004: needs all 17 digits
+  c.episode.duration_s = 1e-7;
+  c.lidar.vertical_angles_deg = {-0.1, 1.0 / 3.0};
+  c.run.world = "my worlds/yes: a \"quoted\" name";
+  c.run.detector = "yes";  // would read back as a boolean unquoted
+  c.run.seed = 18446744073709551615ull;
+  const std::string y = configToYaml(c);
+  EXPECT_NE(y.find("  merge_radius: 0.3\n"), std::string::npos) << y;
+  EXPECT_NE(y.find("  radius: 0.30000000000000004\n"), std::string::npos) << y;
+  EXPECT_NE(y.find("  seed: 18446744073709551615\n"), std::string::npos) << y;
+  Config d;
+  applyConfigFile(d, writeTemp("cfg_short.yaml", y));
+  EXPECT_EQ(d.planner.merge_radius, 0.3);
+  EXPECT_EQ(d.gain.radius, 0.1 + 0.2);
+  EXPECT_EQ(d.episode.duration_s, 1e-7);
+  EXPECT_EQ(d.lidar.vertical_angles_deg, c.lidar.vertical_angles_deg);
+  EXPECT_EQ(d.run.world, c.run.world);
+  EXPECT_EQ(d.run.detector, "yes");
+  EXPECT_EQ(d.run.seed, c.run.seed);
+  EXPECT_EQ(configToYaml(d), y);
+  // A seed that is not a plain unsigned integer names the key.
+  Config e;
+  try {
+    applyConfigText(e, "run:\n  seed: -1\n", "x.yaml");
+    ADD_FAILURE() << "seed -1 accepted";
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("x.yaml: key 'run.seed'"), std::string::npos) << err.what();
+  }
+}
+
+TEST(Config, AProfileWithoutItsFileIsAnError) {
+  std::vector<std::string> layers;
+  const Config c = loadRunConfig("forest", "ada", {}, {"rrt.steer_max=1.4"}, &layers);
+  EXPECT_EQ(layers, (std::vector<std::string>{"config/base.yaml", "config/worlds/forest.yaml",
+                                               "--set rrt.steer_max=1.4"}));
+  loadRunConfig("", "ada", {}, {}, &layers);
+  EXPECT_EQ(layers, std::vector<std::string>{"config/base.yaml"});
+  EXPECT_THROW(loadRunConfig("room", "ada", {}, {}), ConfigError);
+  const std::vector<std::string> profiles = configProfiles();
+  EXPECT_NE(std::find(profiles.begin(), profiles.end(), "forest"), profiles.end());
 }
 
 TEST(Config, UnknownKeyNamesFileAndKey) {

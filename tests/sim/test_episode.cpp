@@ -4,6 +4,7 @@
 #include "sim/world.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <atomic>
@@ -56,7 +57,7 @@ const World& room() {
 }
 
 Config roomConfig(double duration_s) {
-  Config c = loadRunConfig("room", "ada", {}, {});
+  Config c = loadRunConfig("", "ada", {}, {});
   c.episode.duration_s = duration_s;
   c.episode.snapshot_every_s = 0;
   return c;
@@ -150,6 +151,46 @@ TEST(Episode, ScriptedDriverLoopWritesEveryFileAtTheClockRates) {
   EXPECT_NEAR(std::stod(vol.back()), s.explored_volume_m3, 1e-3);
 }
 
+// A 6.6 x 6.6 m room whose floor (z = 0) and wall faces (x, y = +-3) lie exactly on
+// the 0.5 m lattice: hits on them fall on either side of each face (range noise,
+// rounding), while the ground truth counts each face in one voxel.
+const char* kLatticeRoomYaml = R"(name: lattice
+description: a room with every surface on the 0.5 m voxel lattice
+bounds: {min: [-3.3, -3.3, -0.2], max: [3.3, 3.3, 1.5]}
+start: {x: 0, y: -1, yaw_deg: 0}
+items:
+  - {type: box, position: [0, 0, -0.5], size: [8, 8, 0.5]}
+  - {type: box, position: [3.05, 0, 0], size: [0.1, 6.2, 1.5]}
+  - {type: box, position: [-3.05, 0, 0], size: [0.1, 6.2, 1.5]}
+  - {type: box, position: [0, 3.05, 0], size: [6.2, 0.1, 1.5]}
+  - {type: box, position: [0, -3.05, 0], size: [6.2, 0.1, 1.5]}
+)";
+
+TEST(Episode, CoverageOfARoomOnTheVoxelLatticeStaysAtMostOne) {
+  const std::string path = (fs::path(::testing::TempDir()) / ("lattice_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(path) << kLatticeRoomYaml;
+  const World w = loadWorld(path);
+  const Config c = roomConfig(20.0);
+  CircleDriver driver;
+  EpisodeOptions o;
+  o.detector = "scripted";
+  o.out_dir = tempDir("lattice");
+  const EpisodeSummary s = runEpisode(w, c, o, driver);
+  ASSERT_EQ(s.status, "timeout") << s.reason;
+  // The formula before: explored volume inside the bounds over the ground truth (here above 1).
+  std::printf("lattice room: coverage %.4f, explored in bounds / ground truth %.4f\n", s.coverage,
+              s.explored_in_bounds_m3 / s.ground_truth_volume_m3);
+  EXPECT_LE(s.coverage, 1.0);
+  EXPECT_GT(s.coverage, 0.5);  // the walls and the floor beyond the LiDAR's blind disc are seen
+  EXPECT_NEAR(s.coverage, s.observed_ground_truth_m3 / s.ground_truth_volume_m3, 1e-12);
+  EXPECT_LE(s.observed_ground_truth_m3, s.explored_in_bounds_m3);
+  EXPECT_DOUBLE_EQ(s.explored_in_bounds_m3 + s.explored_out_of_bounds_m3, s.explored_volume_m3);
+  for (const std::string& cov : column(readFile(o.out_dir + "/metrics.csv"), 3)) EXPECT_LE(std::stod(cov), 1.0);
+  const std::string j = readFile(o.out_dir + "/summary.json");
+  for (const char* key : {"explored_in_bounds_m3", "explored_out_of_bounds_m3", "observed_ground_truth_m3"})
+    EXPECT_NE(j.find(std::string("\"") + key + "\":"), std::string::npos) << key;
+}
+
 TEST(Episode, SummaryJsonHasTheContractKeys) {
   EpisodeSummary s;
   s.world = "w\"x";
@@ -227,14 +268,15 @@ TEST(Episode, AStuckAutonomyEndsTheRunStuckWithWhatIsLeft) {
   const std::string j = readFile(o.out_dir + "/summary.json");
   EXPECT_NE(j.find("\"status\": \"stuck\""), std::string::npos) << j;
   EXPECT_NE(j.find("\"frontiers_left\": 2,"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"frontiers_left_xyz\": [[1.00, 2.00, 0.75], [-3.00, 4.50, 0.75]]"), std::string::npos) << j;
+  EXPECT_EQ(nlohmann::json::parse(j)["frontiers_left_xyz"], nlohmann::json::parse("[[1, 2, 0.75], [-3, 4.5, 0.75]]"))
+      << j;
   EXPECT_NE(j.find("\"abandoned_goals\": 1,"), std::string::npos) << j;
 }
 
 // The closed loop: detector + planner explore the room.
 EpisodeSummary explore(const std::string& detector, std::uint64_t seed, const std::string& dir,
                        double duration = 25.0) {
-  Config c = loadRunConfig("room", detector, {}, {});
+  Config c = loadRunConfig("", detector, {}, {});
   c.episode.duration_s = duration;
   c.episode.snapshot_every_s = 0;
   EpisodeOptions o;
@@ -267,7 +309,7 @@ TEST(Episode, ClosedLoopExploresTheRoomWithEachDetector) {
 TEST(Episode, WindowCadenceGoalToGoalOrEveryPeriod) {
   std::vector<double> times[2];
   for (int k = 0; k < 2; ++k) {
-    Config c = loadRunConfig("room", "dsvp", {}, {});
+    Config c = loadRunConfig("", "dsvp", {}, {});
     c.episode.duration_s = 30.0;
     c.episode.snapshot_every_s = 0;
     c.episode.window_cadence = k == 0 ? "period" : "goal";
@@ -331,7 +373,7 @@ TEST(EpisodeHardening, SummaryIsRunningWhileTheRunGoes) {
   ASSERT_EQ(driver.seen.size(), 2u);
   EXPECT_NE(driver.seen[0].find("\"status\": \"running\""), std::string::npos) << driver.seen[0];
   EXPECT_NE(driver.seen[1].find("\"status\": \"running\""), std::string::npos) << driver.seen[1];
-  EXPECT_NE(driver.seen[1].find("\"sim_time_s\": 30.000"), std::string::npos) << driver.seen[1];
+  EXPECT_NE(driver.seen[1].find("\"sim_time_s\": 30.0,"), std::string::npos) << driver.seen[1];
   EXPECT_NE(readFile(o.out_dir + "/summary.json").find("\"status\": \"timeout\""), std::string::npos);
   for (const auto& e : fs::directory_iterator(o.out_dir))
     EXPECT_NE(e.path().extension(), ".tmp") << e.path();

@@ -36,6 +36,36 @@ TEST(ExploredVolume, WallTenByThreeFullySeen) {
   EXPECT_EQ(ev.voxels(), 120u);
 }
 
+TEST(SurfaceCoverage, AFaceOnTheLatticeIsObservedFromEitherSideAndNeverOverOne) {
+  // Ground truth: a wall face at x = 2.0 exactly, counted in voxel x = 4 ([2.0, 2.5)), y, z 0..3.
+  std::vector<VoxelIndex> gt;
+  for (long y = 0; y < 4; ++y)
+    for (long z = 0; z < 4; ++z) gt.emplace_back(4, y, z);
+  SurfaceCoverage cov(gt, 0.5, 0.01);
+  EXPECT_EQ(cov.groundTruthVoxels(), 16u);
+  ExploredVolume ev;
+  // Hits 5 mm in front of and behind the face: voxels x = 3 and 4 are both explored.
+  for (double y = 0.05; y < 2.0; y += 0.1)
+    for (double z = 0.05; z < 2.0; z += 0.1)
+      for (float x : {1.995f, 2.005f}) {
+        const Eigen::Vector3f p(x, float(y), float(z));
+        ev.addPoint(p);
+        cov.addPoint(p);
+      }
+  EXPECT_EQ(ev.voxels(), 32u);  // twice the ground truth: explored / ground truth would be 2
+  EXPECT_EQ(cov.observedVoxels(), 16u);
+  EXPECT_DOUBLE_EQ(cov.coverage(), 1.0);
+  // Far from the face (beyond the tolerance) a hit in voxel 3 observes nothing.
+  SurfaceCoverage far(gt, 0.5, 0.01);
+  far.addPoint(Eigen::Vector3f(1.9f, 0.2f, 0.2f));
+  EXPECT_EQ(far.observedVoxels(), 0u);
+  far.addPoint(Eigen::Vector3f(2.2f, 0.2f, 0.2f));
+  far.addPoint(Eigen::Vector3f(2.3f, 0.3f, 0.3f));  // the same voxel again
+  EXPECT_EQ(far.observedVoxels(), 1u);
+  EXPECT_DOUBLE_EQ(far.coverage(), 1.0 / 16);
+  EXPECT_DOUBLE_EQ(SurfaceCoverage({}, 0.5, 0.01).coverage(), 0.0);
+}
+
 TEST(ExploredVolume, NegativeCoordinatesFloorNotTruncate) {
   ExploredVolume ev;
   ev.addPoint({-0.1f, 0.1f, 0.1f});  // voxel -1

@@ -80,8 +80,12 @@ TEST(RunRecorder, SummaryAndConfigAreWrittenWhole) {
   s.status = "running";
   r.writeSummary(s);
   EXPECT_EQ(readFile(d + "/summary.json"), summaryToJson(s));
-  r.writeConfig(Config());
-  EXPECT_EQ(readFile(d + "/config.yaml"), configToYaml(Config()));
+  r.writeConfig(Config(), {"config/base.yaml", "--set a.b=1"});
+  const std::string yaml = configToYaml(Config());
+  const std::string written = readFile(d + "/config.yaml");
+  ASSERT_GT(written.size(), yaml.size());
+  EXPECT_EQ(written.substr(written.size() - yaml.size()), yaml);  // the layers as comments, then the settings
+  EXPECT_NE(written.find("#   config/base.yaml\n#   --set a.b=1\n"), std::string::npos) << written;
   EXPECT_FALSE(fs::exists(d + "/summary.json.tmp"));
 }
 

@@ -102,6 +102,90 @@ TEST(CmdRun, WorldLimitsFollowTheUserConfig) {
   expectRefused("--set limits.max_world_extent_m=10", "limits.max_world_extent_m");
 }
 
+// config.yaml without its comment lines (the layers it names differ on a rerun).
+std::string settings(const std::string& config_yaml) {
+  std::string out;
+  std::istringstream in(config_yaml);
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind("#", 0) != 0) out += l + "\n";
+  return out;
+}
+
+std::string jsonLine(const std::string& json, const std::string& key) {
+  const auto b = json.find("\"" + key + "\":");
+  return b == std::string::npos ? "" : json.substr(b, json.find('\n', b) - b);
+}
+
+TEST(CmdRun, ConfigYamlRerunsTheRunByItself) {
+  const std::string a = scratch("rerun_a"), b = scratch("rerun_b");
+  Result r = run("run --world " + kTiny + " --detector dsvp --seed 7 --duration 6 --snapshot-every 0 --quiet " +
+                 "--set planner.merge_radius=0.3 --out " + a);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::string cfg = readFile(a + "/config.yaml");
+  EXPECT_NE(cfg.find("run:\n  world: " + fs::absolute(kTiny).lexically_normal().string() +
+                     "\n  detector: dsvp\n  seed: 7\n"),
+            std::string::npos)
+      << cfg;
+  EXPECT_NE(cfg.find("  duration_s: 6\n"), std::string::npos) << cfg;
+  EXPECT_NE(cfg.find("  merge_radius: 0.3\n"), std::string::npos) << cfg;  // shortest text, read back exactly
+  EXPECT_EQ(cfg.find("0.29999"), std::string::npos) << cfg;
+  EXPECT_EQ(cfg.find("0.30000"), std::string::npos) << cfg;
+  // Rerun from another directory, with nothing but the config.
+  r = run("run --config " + a + "/config.yaml --quiet --out " + b);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(readFile(a + "/trajectory.csv"), readFile(b + "/trajectory.csv"));
+  EXPECT_EQ(settings(readFile(a + "/config.yaml")), settings(readFile(b + "/config.yaml")));
+  const std::string ja = readFile(a + "/summary.json"), jb = readFile(b + "/summary.json");
+  for (const char* key : {"world", "detector", "seed", "duration_s", "explored_volume_m3", "coverage", "traveled_m"}) {
+    EXPECT_FALSE(jsonLine(ja, key).empty()) << key;
+    EXPECT_EQ(jsonLine(ja, key), jsonLine(jb, key)) << key;
+  }
+  // Flags still win over the config's run section.
+  const std::string c = scratch("rerun_c");
+  r = run("run --config " + a + "/config.yaml --detector ada --seed 8 --duration 1 --quiet --out " + c);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(readFile(c + "/config.yaml").find("  detector: ada\n  seed: 8\n"), std::string::npos);
+  // Without a world anywhere: one line saying what is missing.
+  r = run("run --detector ada --quiet --out " + scratch("noworld"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("--world is required"), std::string::npos) << r.out;
+}
+
+// A world file named like a shipped world, without `profile`, gets base.yaml's
+// settings only; with `profile: forest` the forest's; an unknown profile is refused.
+TEST(CmdRun, TheConfigProfileIsTheWorldFilesOwnAndIsRecorded) {
+  std::string tiny = readFile(kTiny);
+  const auto at = tiny.find("name: tiny");
+  ASSERT_NE(at, std::string::npos);
+  const std::string dir = scratch("profile");
+  fs::create_directories(dir);
+  const std::string named = dir + "/named_forest.yaml", profiled = dir + "/profiled.yaml", bad = dir + "/bad.yaml";
+  std::ofstream(named) << std::string(tiny).replace(at, 10, "name: forest");
+  std::ofstream(profiled) << std::string(tiny).replace(at, 10, "name: tiny\nprofile: forest");
+  std::ofstream(bad) << std::string(tiny).replace(at, 10, "name: tiny\nprofile: forests");
+
+  Result r = run("run --world " + named + " --detector ada --duration 1 --snapshot-every 0 --out " + dir + "/a");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("explore: config layers: config/base.yaml, --set episode.duration_s=1"), std::string::npos)
+      << r.out;
+  std::string cfg = readFile(dir + "/a/config.yaml");
+  EXPECT_EQ(cfg.find("config/worlds/forest.yaml"), std::string::npos) << cfg;
+  EXPECT_NE(cfg.find("map:\n  resolution: 0.3\n"), std::string::npos) << cfg;  // the default, not the forest's 0.35
+  EXPECT_NE(readFile(dir + "/a/summary.json").find("\"config_layers\": [\n    \"config/base.yaml\",\n"),
+            std::string::npos);
+
+  r = run("run --world " + profiled + " --detector ada --duration 1 --snapshot-every 0 --out " + dir + "/b");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("explore: config layers: config/base.yaml, config/worlds/forest.yaml,"), std::string::npos)
+      << r.out;
+  cfg = readFile(dir + "/b/config.yaml");
+  EXPECT_NE(cfg.find("#   config/worlds/forest.yaml\n"), std::string::npos) << cfg;
+  EXPECT_NE(cfg.find("map:\n  resolution: 0.35\n"), std::string::npos) << cfg;
+  EXPECT_NE(readFile(dir + "/b/summary.json").find("\"config/worlds/forest.yaml\""), std::string::npos);
+
+  expectRefused("", bad + ": key 'profile': unknown config profile 'forests'", bad);
+}
+
 // Starts `explore run` in the background; the child's stdout/stderr go to `log`.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log, long fsize_limit = -1) {
   const pid_t pid = fork();

@@ -184,8 +184,8 @@ int runBench(const BenchOptions& o) {
         // runArgs' --snapshot-every is the run's duration, which the config gives.
         std::vector<std::string> sets = run_sets;
         sets.push_back("episode.snapshot_every_s=" +
-                       number(loadRunConfig(world.name, d, run_configs, run_sets).episode.duration_s));
-        configs[d] = loadRunConfig(world.name, d, run_configs, sets);
+                       number(loadRunConfig(world.profile, d, run_configs, run_sets).episode.duration_s));
+        configs[d] = loadRunConfig(world.profile, d, run_configs, sets);
       }
     } catch (const std::runtime_error& e) {
       const std::string what = e.what();

@@ -6,13 +6,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -34,7 +37,7 @@ extern "C" void onStopSignal(int sig) {
 struct RunArgs {
   std::string world;
   std::string detector;
-  std::string seed = "1";
+  std::string seed;            // empty: from the config (run.seed, 1 by default)
   std::string duration;        // empty: from the config (episode.duration_s)
   std::string out;
   std::vector<std::string> configs;
@@ -75,24 +78,46 @@ double parseSeconds(const std::string& flag, const std::string& s, bool allow_ze
   return v;
 }
 
+// The shortest text that reads back exactly (as config.yaml writes numbers).
 std::string number(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// What config.yaml records as run.world: a shipped world by its name, a file by its
+// absolute path (so that the rerun finds it from any directory).
+std::string recordedWorld(const std::string& world) {
+  const std::string path = resolveWorldPath(world);
+  if (path != world) return world;  // a name, looked up under worlds/
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(world, ec);
+  return ec ? world : abs.lexically_normal().string();
 }
 
 int runCommand(const RunArgs& a) {
   World world;
   Config config;
   std::uint64_t seed = 0;
+  std::string detector;
+  std::vector<std::string> layers;
   try {
-    seed = parseSeed(a.seed);
     // The world's limits come from the user's files and --set alone (the layered config
     // needs the world's name); the full config is checked against the world before
-    // anything is written.
+    // anything is written. The user's files may say what to run (run.world, ...: a
+    // run's config.yaml does); the flags win.
     Config user;
     for (const auto& f : a.configs) applyConfigFile(user, f);
     for (const auto& set : a.sets) applyConfigSet(user, set);
+    const std::string world_arg = a.world.empty() ? user.run.world : a.world;
+    detector = a.detector.empty() ? user.run.detector : a.detector;
+    if (world_arg.empty())
+      throw FlagError("--world is required (or a --config file with run.world, as a run's config.yaml has)");
+    if (detector.empty())
+      throw FlagError("--detector is required (or a --config file with run.detector, as a run's config.yaml has)");
+    if (std::find(detectorList().begin(), detectorList().end(), detector) == detectorList().end())
+      throw FlagError("run.detector: '" + detector + "' is not one of " + detectorNames());
+    seed = a.seed.empty() ? user.run.seed : parseSeed(a.seed);
     const double max_s = user.limits.max_duration_s;
     std::vector<std::string> sets = a.sets;
     // The flags are settings too: appended last so that config.yaml shows them.
@@ -101,8 +126,11 @@ int runCommand(const RunArgs& a) {
     if (!a.snapshot_every.empty())
       sets.push_back("episode.snapshot_every_s=" +
                      number(parseSeconds("--snapshot-every", a.snapshot_every, true, max_s)));
-    world = loadWorld(a.world, user.limits);
-    config = loadRunConfig(world.name, a.detector, a.configs, sets);
+    world = loadWorld(world_arg, user.limits);
+    config = loadRunConfig(world.profile, detector, a.configs, sets, &layers);
+    config.run.world = recordedWorld(world_arg);
+    config.run.detector = detector;
+    config.run.seed = seed;
     validateConfigForWorld(config, world, a.configs.empty() ? "config" : a.configs.back());
     prepareRunDirectory(a.out, a.force);
   } catch (const std::exception& e) {
@@ -111,7 +139,8 @@ int runCommand(const RunArgs& a) {
   }
 
   EpisodeOptions opt;
-  opt.detector = a.detector;
+  opt.detector = detector;
+  opt.config_layers = layers;
   opt.seed = seed;
   opt.out_dir = a.out;
   opt.force = true;  // checked (and cleaned when --force) above
@@ -131,6 +160,12 @@ int runCommand(const RunArgs& a) {
   // write error naming the file, instead of SIGXFSZ killing the run without a summary.
   std::signal(SIGXFSZ, SIG_IGN);
 
+  if (!a.quiet) {
+    std::string list;
+    for (const auto& l : layers) list += (list.empty() ? "" : ", ") + l;
+    std::fprintf(stderr, "explore: config layers: %s%s\n", list.c_str(),
+                 world.profile.empty() ? " (the world names no profile)" : "");
+  }
   EpisodeSummary s;
   try {
     s = runExploration(world, config, opt);
@@ -164,13 +199,13 @@ int runCommand(const RunArgs& a) {
 void addRun(CLI::App& app, int& rc) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run one closed-loop exploration episode into a run directory");
-  cmd->add_option("--world", args->world, "World name (worlds/NAME.yaml) or path to a world YAML file")
-      ->required();
-  cmd->add_option("--detector", args->detector, "Frontier detector")
-      ->required()
+  cmd->add_option("--world", args->world,
+                  "World name (worlds/NAME.yaml) or path to a world YAML file (required unless a --config "
+                  "gives run.world)");
+  cmd->add_option("--detector", args->detector, "Frontier detector (required unless a --config gives run.detector)")
       ->check(CLI::IsMember(detectorList()));
-  cmd->add_option("--seed", args->seed, "Run seed, 0..2^64-1 (the run is a pure function of world, config, seed)")
-      ->capture_default_str();
+  cmd->add_option("--seed", args->seed,
+                  "Run seed, 0..2^64-1 (default: run.seed, 1; the run is a pure function of world, config, seed)");
   cmd->add_option("--duration", args->duration, "Sim time limit in seconds (default: episode.duration_s)");
   cmd->add_option("--out", args->out, "Run directory (must be empty or new unless --force)")->required();
   cmd->add_option("--config", args->configs, "Extra YAML config file, applied in order (repeatable)");
