@@ -24,7 +24,7 @@ namespace explore {
 struct EpisodeParams {
   double duration_s = 1800.0;       // s of sim time (the paper's runs: 840-2640 s)
   double planning_period_s = 0.5;   // detector + planner at 2 Hz
-  double snapshot_every_s = 30.0;   // 0 switches snapshots off
+  double snapshot_every_s = 30.0;   // s of sim time; 0: only the final snapshot
   double progress_every_s = 1.0;    // wall seconds between progress lines on a terminal
   // The LiDAR never sees the ground within sensor_height / tan(15 deg) = 2.8 m of the
   // sensor, so at the start the robot would stand in unknown ground and no RRT edge

@@ -193,8 +193,12 @@ class Episode {
     scan_every_ = std::max(1L, std::lround(hz / config.lidar.rate_hz));
     plan_every_ = std::max(1L, std::lround(config.episode.planning_period_s * hz));
     end_tick_ = std::lround(config.episode.duration_s * hz);
-    snapshots_ = renderer && config.episode.snapshot_every_s > 0;
-    snapshot_every_ = snapshots_ ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz)) : 0;
+    // With a renderer the final snapshot is always written; snapshot_every_s > 0 adds the
+    // periodic ones.
+    snapshots_ = renderer != nullptr;
+    snapshot_every_ = snapshots_ && config.episode.snapshot_every_s > 0
+                          ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz))
+                          : 0;
     checkpoint_every_ = std::max(1L, std::lround(kCheckpointEvery_s * hz));
   }
 
@@ -222,7 +226,7 @@ class Episode {
         sense(t);
         record(t);
       }
-      if (snapshots_ && tick_ > 0 && tick_ % snapshot_every_ == 0) snapshot(t);
+      if (snapshot_every_ > 0 && tick_ > 0 && tick_ % snapshot_every_ == 0) snapshot(t);
       if (tick_ > 0 && tick_ % checkpoint_every_ == 0) checkpoint();
       if (tick_ >= end_tick_) return;
       if (stopRequested()) return;

@@ -166,8 +166,8 @@ void prepareRunDirectory(const std::string& dir, bool force);
 
 // Runs one episode with `autonomy`, writing the run directory as it goes
 // (metrics.csv, trajectory.csv, windows.csv, config.yaml; map.bt and
-// summary.json at the end). With a renderer and episode.snapshot_every_s > 0,
-// snapshots/<view>_<time>s.png every snapshot_every_s of sim time and at the end.
+// summary.json at the end). With a renderer, snapshots/<view>_<time>s.png at the end
+// and, when episode.snapshot_every_s > 0, every snapshot_every_s of sim time.
 // Faults during the run end it with status `error` (the summary is still
 // written); set-up errors throw.
 EpisodeSummary runEpisode(const World& world, const Config& config, const EpisodeOptions& options,

@@ -203,10 +203,10 @@ EpisodeSummary runExploration(const World& world, const Config& config, const Ep
   bounds.max = world.bounds.max().head<2>();
   auto autonomy = makeExplorationAutonomy(config, options.detector, options.seed, bounds);
   std::unique_ptr<Renderer> renderer;
-  if (config.episode.snapshot_every_s > 0)
-    renderer = std::make_unique<SnapshotExtras>(makeOsmesaRenderer(world, config.render),
-                                                dynamic_cast<const ExplorationAutonomy*>(autonomy.get()),
-                                                config.episode.duration_s);
+  // Always: the final snapshot is written even with episode.snapshot_every_s 0.
+  renderer = std::make_unique<SnapshotExtras>(makeOsmesaRenderer(world, config.render),
+                                              dynamic_cast<const ExplorationAutonomy*>(autonomy.get()),
+                                              config.episode.duration_s);
   return runEpisode(world, config, options, *autonomy, renderer.get());
 }
 

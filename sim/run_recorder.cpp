@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
+#include <vector>
 
 namespace explore {
 
@@ -105,12 +106,21 @@ void prepareRunDirectory(const std::string& dir, bool force) {
     if (!fs::is_directory(p, ec)) throw EpisodeError("--out " + dir + ": exists and is not a directory");
     if (!fs::is_empty(p, ec)) {
       if (!force) throw EpisodeError("--out " + dir + ": directory is not empty (use --force to overwrite)");
-      // Remove only what a run writes (and the temporary names it writes them under),
-      // so that nothing else of the user's is lost.
+      // Remove everything the explore tools write into a run directory (the run's files,
+      // what timelapse, report and bench add to it, and their temporary names), so that
+      // nothing stale of an earlier run stays; other files of the user's are kept.
       for (const char* f : kRunFiles) {
         fs::remove(p / f, ec);
         fs::remove(p / (std::string(f) + ".tmp"), ec);
       }
+      std::vector<fs::path> stale;
+      for (const auto& e : fs::directory_iterator(p, ec)) {
+        const std::string n = e.path().filename().string();
+        const bool ours = n == "report.html" || n == "run_key.txt" || n.rfind("timelapse", 0) == 0 ||
+                          n.rfind("report.html.", 0) == 0 || n == ".timelapse_frames.txt";
+        if (ours && e.is_regular_file(ec)) stale.push_back(e.path());
+      }
+      for (const fs::path& f : stale) fs::remove(f, ec);
       if (fs::is_directory(p / "snapshots", ec))
         for (const auto& e : fs::directory_iterator(p / "snapshots", ec)) {
           const std::string n = e.path().filename().string();

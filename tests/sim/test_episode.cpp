@@ -211,8 +211,16 @@ TEST(Episode, RunDirectoryIsRefusedUnlessEmptyOrForced) {
   fs::create_directories(d);
   std::ofstream(d + "/metrics.csv") << "old";
   std::ofstream(d + "/notes.txt") << "user file";
+  // What explore timelapse, report and bench add to a run directory goes too.
+  for (const char* f : {"timelapse.mp4", "timelapse_oblique.mp4", "report.html", "run_key.txt"})
+    std::ofstream(d + "/" + f) << "stale";
+  fs::create_directories(d + "/snapshots");
+  std::ofstream(d + "/snapshots/topdown_000030s.png") << "stale";
   EXPECT_THROW(prepareRunDirectory(d, false), EpisodeError);
   EXPECT_NO_THROW(prepareRunDirectory(d, true));
+  for (const char* f : {"timelapse.mp4", "timelapse_oblique.mp4", "report.html", "run_key.txt",
+                        "snapshots/topdown_000030s.png"})
+    EXPECT_FALSE(fs::exists(d + "/" + f)) << f;
   EXPECT_FALSE(fs::exists(d + "/metrics.csv"));  // our stale file removed
   EXPECT_TRUE(fs::exists(d + "/notes.txt"));     // the user's kept
 

@@ -186,6 +186,17 @@ TEST(CmdRun, TheConfigProfileIsTheWorldFilesOwnAndIsRecorded) {
   expectRefused("", bad + ": key 'profile': unknown config profile 'forests'", bad);
 }
 
+TEST(CmdRun, SnapshotEveryZeroStillWritesTheFinalSnapshot) {
+  const std::string out = scratch("final_snapshot");
+  const Result r = run("run --world " + kTiny + " --detector ada --duration 1 --snapshot-every 0 --quiet --out " + out);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out + "/snapshots/topdown_000001s.png"));
+  EXPECT_TRUE(fs::exists(out + "/snapshots/oblique_000001s.png"));
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(out + "/snapshots")) n += e.path().extension() == ".png";
+  EXPECT_EQ(n, 2u);  // no periodic ones
+}
+
 // Starts `explore run` in the background; the child's stdout/stderr go to `log`.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log, long fsize_limit = -1) {
   const pid_t pid = fork();

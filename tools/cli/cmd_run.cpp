@@ -212,7 +212,7 @@ void addRun(CLI::App& app, int& rc) {
   cmd->add_option("--set", args->sets, "Override one setting: section.key=value (repeatable)");
   cmd->add_flag("--force", args->force, "Overwrite the run files in an existing non-empty --out");
   cmd->add_option("--snapshot-every", args->snapshot_every,
-                  "Snapshot period in sim seconds, 0 = off (default: episode.snapshot_every_s)");
+                  "Snapshot period in sim seconds; 0: only the final snapshot (default: episode.snapshot_every_s)");
   cmd->add_flag("--quiet", args->quiet, "No progress line and no closing line");
   cmd->callback([args, &rc] { rc = runCommand(*args); });
 }
