@@ -44,6 +44,7 @@
 #include "sim/world.hpp"
 
 #include "sim/config.hpp"
+#include "sim/suggest.hpp"
 #include "sim/tessellate.hpp"
 #include "sim/world_geometry.hpp"
 
@@ -51,6 +52,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -375,7 +377,7 @@ TriangleMesh tessellateItem(const Reader& r, const Limits& L, const YAML::Node& 
 
 // Lifts a start position onto the ground and checks that the vehicle fits there.
 Pose placeStart(const Reader& r, const TriangleMesh& mesh, const geom::VerticalIndex& index, double x, double y,
-                double yaw, std::optional<double> given_z) {
+                double yaw, std::optional<double> given_z, const std::vector<WorldItem>& items) {
   std::optional<geom::VerticalIndex::Crossing> ground =
       given_z ? index.groundBelow(x, y, *given_z + kGivenZSlack) : index.lowestGround(x, y);
   std::ostringstream where;
@@ -407,6 +409,12 @@ Pose placeStart(const Reader& r, const TriangleMesh& mesh, const geom::VerticalI
       std::ostringstream s;
       s << "start pose is inside an obstacle: the vehicle's footprint at " << where.str() << " on the ground at z "
         << ground->z << " touches triangle " << i;
+      for (const WorldItem& it : items)
+        if (std::size_t(i) >= it.first_triangle && std::size_t(i) < it.first_triangle + it.triangle_count) {
+          s << " of item " << it.index << " (" << it.type << (it.tag.empty() ? "" : ", tag '" + it.tag + "'")
+            << ")";
+          break;
+        }
       r.fail("start", s.str());
     }
   }
@@ -431,6 +439,33 @@ std::string resolveWorldPath(const std::string& name_or_path) {
                        name_or_path.find('.') == std::string::npos;
   return is_name ? sourceRoot() + "/worlds/" + name_or_path + ".yaml" : name_or_path;
 }
+
+std::vector<std::string> shippedWorlds() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(sourceRoot() + "/worlds", ec))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+namespace {
+
+// A name that is not a shipped world: the error says which are, and the closest one.
+void checkWorldName(const std::string& name_or_path) {
+  const std::string path = resolveWorldPath(name_or_path);
+  if (path == name_or_path) return;  // a path
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) return;
+  const std::vector<std::string> names = shippedWorlds();
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw WorldError("unknown world '" + name_or_path + "'" + didYouMean(name_or_path, names) +
+                   "; the shipped worlds are " + list + " (explore worlds lists them), or give the path of a "
+                   "world YAML file");
+}
+
+}  // namespace
 
 namespace {
 
@@ -485,12 +520,14 @@ void checkDerivedGrids(const Reader& r, const Limits& L, const World& w) {
        "the ground-truth volume (0.5 m voxel tests per triangle)");
 }
 
-World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L);
+World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L,
+                      bool lenient_start);
 
 }  // namespace
 
-World loadWorld(const std::string& name_or_path, const Limits& limits) {
-  const std::string path = resolveWorldPath(name_or_path);
+namespace {
+
+std::string readWorldText(const std::string& path) {
   Reader r(path);
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) r.fail("", "cannot open world file");
@@ -500,13 +537,50 @@ World loadWorld(const std::string& name_or_path, const Limits& limits) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) r.fail("", "cannot read world file");
-  return parseWorld(text.str(), path, limits);
+  return text.str();
+}
+
+}  // namespace
+
+World loadWorld(const std::string& name_or_path, const Limits& limits) {
+  checkWorldName(name_or_path);
+  const std::string path = resolveWorldPath(name_or_path);
+  return parseWorld(readWorldText(path), path, limits);
+}
+
+WorldHeader readWorldHeader(const std::string& name_or_path) {
+  checkWorldName(name_or_path);
+  const std::string path = resolveWorldPath(name_or_path);
+  Reader r(path);
+  WorldHeader h;
+  try {
+    const YAML::Node root = YAML::Load(readWorldText(path));
+    if (!root.IsMap()) r.fail("", "expected a mapping of name, description, bounds, start, items");
+    h.name = r.string(r.require(root, "name", ""), "name");
+    if (root["description"]) h.description = r.string(root["description"], "description");
+    if (root["profile"]) h.profile = r.string(root["profile"], "profile");
+  } catch (const YAML::Exception& e) {
+    r.fail("", "malformed YAML: " + e.msg);
+  }
+  return h;
+}
+
+World loadWorldForInfo(const std::string& name_or_path, const Limits& limits) {
+  checkWorldName(name_or_path);
+  const std::string path = resolveWorldPath(name_or_path);
+  Reader r(path);
+  try {
+    return parseWorldNodes(r, readWorldText(path), path, limits, true);
+  } catch (const YAML::Exception& e) {
+    r.leaveItem();
+    r.fail("", "malformed YAML: " + e.msg);
+  }
 }
 
 World parseWorld(const std::string& text, const std::string& path, const Limits& L) {
   Reader r(path);
   try {
-    return parseWorldNodes(r, text, path, L);
+    return parseWorldNodes(r, text, path, L, false);
   } catch (const YAML::Exception& e) {
     // A conversion the checks above did not foresee: still one line naming the file.
     r.leaveItem();
@@ -516,7 +590,8 @@ World parseWorld(const std::string& text, const std::string& path, const Limits&
 
 namespace {
 
-World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L) {
+World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L,
+                      bool lenient_start) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -558,8 +633,11 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
   const double syaw = s["yaw_deg"] ? r.number(s["yaw_deg"], "start.yaw_deg") * kDeg : 0.0;
   std::optional<double> sz;
   if (s["z"]) sz = r.number(s["z"], "start.z");
-  if (sx < bmin.x() || sx > bmax.x() || sy < bmin.y() || sy > bmax.y())
-    r.fail("start", "start pose lies outside the bounds");
+  std::string start_error;
+  if (sx < bmin.x() || sx > bmax.x() || sy < bmin.y() || sy > bmax.y()) {
+    if (!lenient_start) r.fail("start", "start pose lies outside the bounds");
+    start_error = path + ": key 'start': start pose lies outside the bounds";
+  }
 
   const YAML::Node items = r.require(root, "items", "");
   if (!items.IsSequence() || items.size() == 0) r.fail("items", "expected a non-empty list of items");
@@ -644,7 +722,20 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
 
   checkDerivedGrids(r, L, w);
   const geom::VerticalIndex index(w.mesh, 2.0);
-  w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz);
+  if (!lenient_start) {
+    w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz, w.items);
+    return w;
+  }
+  w.start.position = Eigen::Vector3d(sx, sy, sz.value_or(0.0));
+  w.start.yaw = syaw;
+  w.start_error = start_error;
+  if (start_error.empty()) {
+    try {
+      w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz, w.items);
+    } catch (const WorldError& e) {
+      w.start_error = e.what();
+    }
+  }
   return w;
 }
 

@@ -54,6 +54,8 @@ struct World {
   Pose start;                       // ground contact of the vehicle at the start (z on the ground)
   TriangleMesh mesh;
   std::vector<WorldItem> items;     // in file order
+  // Set by loadWorldForInfo only: why the start pose is invalid ("" = it is valid).
+  std::string start_error;
 };
 
 // Thrown for every bad world input; what() is one line naming file, item and key.
@@ -67,9 +69,21 @@ class WorldError : public std::runtime_error {
 // Sizes are checked against `limits` before the geometry is built (WorldError
 // naming the item, the key and the limit).
 World loadWorld(const std::string& name_or_path, const Limits& limits = Limits());
+// The same for explore world-info: an invalid start pose is no error but start_error
+// (start then holds the given x, y, yaw and z or 0), so the geometry can be inspected.
+World loadWorldForInfo(const std::string& name_or_path, const Limits& limits = Limits());
 // The same from the file's text; `path` names it in errors and anchors relative mesh files.
 World parseWorld(const std::string& text, const std::string& path, const Limits& limits = Limits());
 std::string resolveWorldPath(const std::string& name_or_path);
+
+// The shipped worlds: the names of worlds/*.yaml under the source tree, sorted.
+std::vector<std::string> shippedWorlds();
+// A world file's name, description and profile, without building its geometry
+// (explore worlds); WorldError as loadWorld for a file that is not a world.
+struct WorldHeader {
+  std::string name, description, profile;
+};
+WorldHeader readWorldHeader(const std::string& name_or_path);
 
 // Voxel indices (ix, iy, iz): voxel k covers [k v, (k+1) v) on each axis, floor(p / v).
 using VoxelIndex = Eigen::Matrix<long, 3, 1>;

@@ -75,6 +75,85 @@ TEST(World, MeshItemsAreScaledAndPlacedRelativeToTheWorldFile) {
   EXPECT_TRUE(w.items[2].bounds.max().isApprox(Eigen::Vector3d(-1, -1, 2), 1e-6));
 }
 
+// What Assimp (with our importer flags) does about units and the up axis, as the
+// README says: a COLLADA file's <unit> is applied (inches to metres), its <up_axis> is
+// not (coordinates as stored, z up); formats without units (OBJ) are taken as stored.
+TEST(World, ColladaUnitsAreAppliedAndItsUpAxisIsNot) {
+  for (const char* up : {"Z_UP", "Y_UP"}) {
+    const std::string dae = testing::TempDir() + "explore_world_tri_" + up + ".dae";
+    std::ofstream(dae) << R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="inch" meter="0.0254"/><up_axis>)" << up << R"(</up_axis></asset>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="9">0 0 0 100 0 0 0 50 10</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/>
+      <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node></visual_scene>
+  </library_visual_scenes><scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+    const World w = loadWorld(writeWorld(std::string("dae_") + up,
+                                         withItems("  - {type: mesh, file: " + dae + ", position: [5, 5, 0]}\n")));
+    ASSERT_EQ(w.items.size(), 2u);
+    EXPECT_TRUE(w.items[1].bounds.min().isApprox(Eigen::Vector3d(5, 5, 0), 1e-5)) << up;
+    EXPECT_TRUE(w.items[1].bounds.max().isApprox(Eigen::Vector3d(5 + 2.54, 5 + 1.27, 0.254), 1e-5))
+        << up << ": " << w.items[1].bounds.max().transpose();
+  }
+  const std::string obj = testing::TempDir() + "explore_world_tri.obj";
+  std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 0.5 0.1\nf 1 2 3\n";
+  const World w = loadWorld(writeWorld("obj_units", withItems("  - {type: mesh, file: " + obj + ", position: [5, 5, 0]}\n")));
+  EXPECT_TRUE(w.items[1].bounds.max().isApprox(Eigen::Vector3d(6, 5.5, 0.1), 1e-6));
+}
+
+TEST(World, AStartTouchingATriangleNamesItsItem) {
+  const std::string path = writeWorld("start_touch", withItems("  - {type: box, tag: crate, position: [0.4, 0, 0], "
+                                                               "size: [0.4, 0.4, 0.5]}\n"));
+  const std::string e = errorOf(path);
+  EXPECT_NE(e.find("touches triangle"), std::string::npos) << e;
+  EXPECT_NE(e.find("of item 1 (box, tag 'crate')"), std::string::npos) << e;
+  // world-info's loader gives the geometry all the same, and says why the start is bad.
+  const World w = loadWorldForInfo(path);
+  EXPECT_EQ(w.start_error, e);
+  ASSERT_EQ(w.items.size(), 2u);
+  EXPECT_TRUE(w.items[1].bounds.min().isApprox(Eigen::Vector3d(0.2, -0.2, 0), 1e-6));
+  const World outside = loadWorldForInfo(writeWorld("start_out", std::string(kHeader).replace(
+      std::string(kHeader).find("x: 0"), 4, "x: 50") + "items:\n" + kFloor));
+  EXPECT_NE(outside.start_error.find("key 'start': start pose lies outside the bounds"), std::string::npos);
+  EXPECT_TRUE(loadWorldForInfo(writeWorld("start_ok", withItems(""))).start_error.empty());
+}
+
+TEST(World, AnUnknownNameSuggestsTheClosestShippedWorld) {
+  try {
+    loadWorld("corridr");
+    ADD_FAILURE() << "loaded";
+  } catch (const WorldError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("unknown world 'corridr' (did you mean 'corridor'?)"), std::string::npos) << m;
+    EXPECT_NE(m.find("the shipped worlds are corridor, decks, forest, garage, hillside, office"), std::string::npos)
+        << m;
+  }
+  const std::vector<std::string> names = shippedWorlds();
+  EXPECT_EQ(names, (std::vector<std::string>{"corridor", "decks", "forest", "garage", "hillside", "office"}));
+  for (const auto& n : names) {
+    const WorldHeader h = readWorldHeader(n);
+    EXPECT_EQ(h.name, n);
+    EXPECT_EQ(h.profile, n);  // each shipped world names its own config profile
+    EXPECT_FALSE(h.description.empty());
+  }
+}
+
+TEST(World, AnUnknownProfileIsAnErrorNamingFileAndKey) {
+  const std::string path = writeWorld("bad_profile", "name: t\nprofile: forset\n" +
+                                      withItems("").substr(std::string("name: t\n").size()));
+  const std::string e = errorOf(path);
+  EXPECT_NE(e.find(path + ": key 'profile': unknown config profile 'forset'"), std::string::npos) << e;
+  EXPECT_EQ(loadWorld(writeWorld("good_profile", "name: t\nprofile: forest\n" +
+                                 withItems("").substr(std::string("name: t\n").size()))).profile, "forest");
+}
+
 TEST(World, StartZIsOnTheGroundOfSlopesAndStackedFloors) {
   // A 10 deg slope under the start: z is the surface height there.
   const World slope = loadWorld(writeWorld("slope", std::string(kHeader) +

@@ -376,7 +376,9 @@ void addBench(CLI::App& app, int& rc) {
       ->capture_default_str();
   cmd->add_option("--seeds", opt->seeds, "number of seeds per world x detector")->capture_default_str();
   cmd->add_option("--first-seed", opt->first_seed, "first seed")->capture_default_str();
-  cmd->add_option("--duration", opt->duration, "sim seconds per run (default: the run's own)");
+  auto* duration = cmd->add_option("--duration", opt->duration,
+                                   "sim seconds per run, in (0, limits.max_duration_s = 1e6] (default: the run's own, "
+                                   "episode.duration_s: 1800 s)");
   cmd->add_option("--jobs,-j", opt->jobs, "runs at a time (local backend)")->capture_default_str();
   cmd->add_option("--out", opt->out, "bench directory (runs/, logs/, table.md, table.csv, plots/)")->required();
   cmd->add_option("--config", opt->config, "config file passed to every run");
@@ -394,8 +396,15 @@ void addBench(CLI::App& app, int& rc) {
                   "slurm: extra sbatch argument, e.g. --slurm-arg=--account=X (repeatable)");
   cmd->add_option("--array-limit", opt->slurm.array_limit, "slurm: runs at a time (0: no limit)");
   cmd->add_flag("--no-wait", opt->slurm.no_wait, "slurm: submit and return; rerun to collect");
-  cmd->callback([opt, &rc] {
+  cmd->callback([opt, duration, &rc] {
     try {
+      const double max_s = Limits().max_duration_s;
+      if (duration->count() > 0 && !(opt->duration > 0 && opt->duration <= max_s)) {
+        std::ostringstream m;
+        m << "bench: --duration: expected a number of seconds in (0, " << max_s
+          << "] (the upper end is limits.max_duration_s), got " << opt->duration;
+        throw std::runtime_error(m.str());
+      }
       rc = runBench(*opt);
     } catch (const std::exception& e) {
       std::cerr << "explore: error: " << e.what() << "\n";

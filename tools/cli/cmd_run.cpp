@@ -62,14 +62,21 @@ std::uint64_t parseSeed(const std::string& s) {
   return v;
 }
 
+// The shortest text that reads back exactly (as config.yaml writes numbers).
+std::string number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 // Seconds: a finite number, > 0 (or >= 0 with allow_zero), at most limits.max_duration_s.
 double parseSeconds(const std::string& flag, const std::string& s, bool allow_zero, double max_s) {
   char* end = nullptr;
   errno = 0;
   const double v = s.empty() ? NAN : std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || !std::isfinite(v) || errno == ERANGE || v < 0 || (v == 0 && !allow_zero))
-    throw FlagError(flag + ": expected a finite number of seconds " + (allow_zero ? ">= 0" : "> 0") + ", got '" +
-                    s + "'");
+    throw FlagError(flag + ": expected a number of seconds in " + (allow_zero ? "[0, " : "(0, ") + number(max_s) +
+                    "] (the upper end is limits.max_duration_s), got '" + s + "'");
   if (v > max_s) {
     std::ostringstream m;
     m << flag << ": " << v << " s exceeds the limit " << max_s << " s ('limits.max_duration_s')";
@@ -78,12 +85,6 @@ double parseSeconds(const std::string& flag, const std::string& s, bool allow_ze
   return v;
 }
 
-// The shortest text that reads back exactly (as config.yaml writes numbers).
-std::string number(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // What config.yaml records as run.world: a shipped world by its name, a file by its
 // absolute path (so that the rerun finds it from any directory).
@@ -206,7 +207,9 @@ void addRun(CLI::App& app, int& rc) {
       ->check(CLI::IsMember(detectorList()));
   cmd->add_option("--seed", args->seed,
                   "Run seed, 0..2^64-1 (default: run.seed, 1; the run is a pure function of world, config, seed)");
-  cmd->add_option("--duration", args->duration, "Sim time limit in seconds (default: episode.duration_s)");
+  cmd->add_option("--duration", args->duration,
+                  "Sim time limit in seconds, in (0, limits.max_duration_s = 1e6] (default: episode.duration_s, "
+                  "1800 s)");
   cmd->add_option("--out", args->out, "Run directory (must be empty or new unless --force)")->required();
   cmd->add_option("--config", args->configs, "Extra YAML config file, applied in order (repeatable)");
   cmd->add_option("--set", args->sets, "Override one setting: section.key=value (repeatable)");

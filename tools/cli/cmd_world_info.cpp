@@ -3,6 +3,7 @@
 #include "sim/world.hpp"
 #include "tools/cli/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace explore::cli {
 namespace {
@@ -23,7 +25,7 @@ std::string vec3(const Eigen::Vector3d& v) {
 }
 
 int worldInfo(const std::string& name) {
-  const World w = loadWorld(name);
+  const World w = loadWorldForInfo(name);
   const Eigen::AlignedBox3d mb = w.mesh.bounds();
   const double voxel = 0.5;
   const double gt = groundTruthSurfaceVolume(w, voxel);
@@ -49,14 +51,41 @@ int worldInfo(const std::string& name) {
   std::cout << "mesh bounds:    " << vec3(mb.min()) << " .. " << vec3(mb.max()) << "\n";
   std::cout << "explore bounds: " << vec3(w.bounds.min()) << " .. " << vec3(w.bounds.max()) << "  ("
             << w.bounds.sizes().x() << " x " << w.bounds.sizes().y() << " x " << w.bounds.sizes().z() << " m)\n";
-  std::cout << "start:          " << vec3(w.start.position) << " yaw " << w.start.yaw * 180.0 / M_PI << " deg\n";
+  if (w.start_error.empty())
+    std::cout << "start:          " << vec3(w.start.position) << " yaw " << w.start.yaw * 180.0 / M_PI << " deg\n";
+  else
+    std::cout << "start:          INVALID (as given: x " << w.start.position.x() << ", y " << w.start.position.y()
+              << ", yaw " << w.start.yaw * 180.0 / M_PI << " deg): " << w.start_error << "\n";
   std::cout << "surface area:   " << w.mesh.area() << " m^2\n";
   std::cout << "ground truth:   " << gt << " m^3 (" << std::llround(gt / (voxel * voxel * voxel))
             << " surface voxels of " << voxel << " m within the bounds)\n";
+  std::cout << "item bounds:\n";
+  for (const auto& it : w.items)
+    std::cout << "  item " << it.index << " (" << it.type << (it.tag.empty() ? "" : ", tag " + it.tag) << ", "
+              << it.triangle_count << " triangles): " << vec3(it.bounds.min()) << " .. " << vec3(it.bounds.max())
+              << "\n";
+  if (!w.start_error.empty()) {
+    std::cerr << "explore: error: " << w.start_error << "\n";
+    return 1;  // the world cannot be run as it stands
+  }
   return 0;
 }
 
 }  // namespace
+
+void addWorlds(CLI::App& app, int& rc) {
+  auto* cmd = app.add_subcommand("worlds", "List the shipped worlds (worlds/*.yaml), one line each");
+  cmd->callback([&rc] {
+    const std::vector<std::string> names = shippedWorlds();
+    std::size_t width = 0;
+    for (const auto& n : names) width = std::max(width, n.size());
+    for (const auto& n : names) {
+      const WorldHeader h = readWorldHeader(n);
+      std::cout << n << std::string(width + 2 - n.size(), ' ') << h.description << "\n";
+    }
+    rc = 0;
+  });
+}
 
 void addWorldInfo(CLI::App& app, int& rc) {
   auto* cmd = app.add_subcommand("world-info", "Print a world's triangle count, bounds, start and ground-truth volume");

@@ -5,6 +5,7 @@
 
 namespace explore::cli {
 
+void addWorlds(CLI::App& app, int& rc);
 void addWorldInfo(CLI::App& app, int& rc);
 void addRun(CLI::App& app, int& rc);
 void addBench(CLI::App& app, int& rc);
