@@ -49,7 +49,10 @@ TEST(WorldInfo, MissingWorldNameFails) {
   const Result r = run("no_such_world");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("explore: error: "), std::string::npos);
-  EXPECT_NE(r.output.find("worlds/no_such_world.yaml: cannot open world file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unknown world 'no_such_world'; the shipped worlds are corridor, decks, forest, garage, "
+                          "hillside, office"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(WorldInfo, WorldArgumentIsRequired) {

@@ -152,10 +152,19 @@ TEST(Bench, ReuseNeedsTheSameConfigWorldAndVersion) {
 
   EXPECT_EQ(fs::last_write_time(d / "runs/corridor-ada-seed1/summary.json"), stamp);  // all refused so far
 
-  // A run redone outside bench (same settings, but not the run that was keyed).
+  // A run redone outside bench (same settings, but not the run that was keyed). Its
+  // --force removes the key; put back, the key does not match its summary.json.
+  const fs::path key_file = d / "runs/corridor-ada-seed1/run_key.txt";
+  const std::string key_text = readFile(key_file);
+  ASSERT_FALSE(key_text.empty());
   r = run("run --world corridor --detector ada --seed 1 --duration 10 --snapshot-every 10 --quiet --force --out " +
           (d / "runs/corridor-ada-seed1").string());
   ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_FALSE(fs::exists(key_file));
+  r = run(ada + " --duration 10");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find(refused + "no run_key.txt (not made by this bench)" + hint), std::string::npos) << r.out;
+  std::ofstream(key_file) << key_text;
   r = run(ada + " --duration 10");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find(refused + "its summary.json is not the one keyed (the run was redone outside bench)" + hint),
