@@ -180,7 +180,7 @@ std::string snapshotName(ViewKind view, double time_s);
 // the OSMesa renderer when snapshots are on, and runEpisode.
 EpisodeSummary runExploration(const World& world, const Config& config, const EpisodeOptions& options);
 
-// summary.json text (keys documented in the architecture notes).
+// summary.json text, written by nlohmann-json (every key documented in the README).
 std::string summaryToJson(const EpisodeSummary& s);
 
 }  // namespace explore
