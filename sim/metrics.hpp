@@ -35,11 +35,11 @@ class ExploredVolume {
 };
 
 // Coverage of the ground truth: |ground-truth voxels observed| / |ground-truth voxels|,
-// never above 1 by construction. A hit observes the ground-truth voxels within
-// the voxel it lies in when that is ground truth, otherwise the ground-truth voxels
-// within `tolerance` of it: a surface exactly on a voxel face, whose hits fall on either
-// side of it by rounding and range noise, is observed although the ground truth counts
-// it in one voxel only. Explored voxels that are not ground truth never count as such.
+// never above 1 by construction. A hit observes the voxel it lies in when that is
+// ground truth, otherwise the ground-truth voxels within `tolerance` of it: a surface
+// exactly on a voxel face, whose hits fall on either side of it by rounding and range
+// noise, is observed although the ground truth counts it in one voxel only. Explored
+// voxels off the ground truth (outside the bounds, or off the surfaces) never count.
 class SurfaceCoverage {
  public:
   // `ground_truth`: groundTruthVoxels of the world at `voxel` (each once).
@@ -54,7 +54,7 @@ class SurfaceCoverage {
   void observe(long x, long y, long z);
   double voxel_, tolerance_;
   std::size_t ground_truth_ = 0, observed_ = 0;
-  // Two bits per voxel of the ground truth's index box [lo, lo + n): ground truth, observed.
+  // One state per voxel of the ground truth's index box [lo, lo + n) (see state()).
   long lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
   std::vector<std::uint8_t> state_;
   // Beyond 256 M cells of that box: hash sets instead.
