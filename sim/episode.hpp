@@ -41,6 +41,9 @@ struct EpisodeOptions {
   // Threads the run may use (0: as many as the machine has). The run's files do not
   // depend on it; with 2 or more, snapshots are rendered and written beside the loop.
   int threads = 0;
+  // The config layers the run's config came from (loadRunConfig's `layers`), recorded
+  // in config.yaml's header and summary.json.
+  std::vector<std::string> config_layers;
 };
 // Duration, planning period and snapshot period come from config.episode.
 
@@ -65,11 +68,15 @@ struct EpisodeSummary {
   double sim_time_s = 0;
   double wall_time_s = 0;
   double real_time_factor = 0;
-  double explored_volume_m3 = 0;
+  double explored_volume_m3 = 0;     // the CMU metric: 0.5 m voxels of every hit, anywhere
   double known_volume_m3 = 0;
-  double ground_truth_volume_m3 = 0;
-  double explored_in_bounds_m3 = 0;  // explored volume of hits inside the world bounds
-  double coverage = 0;               // explored_in_bounds_m3 / ground_truth_volume_m3
+  double ground_truth_volume_m3 = 0;  // groundTruthSurfaceVolume of the world
+  // explored_volume_m3 split by where each voxel's centre lies: inside the world's
+  // bounds or outside them (the two add up to explored_volume_m3).
+  double explored_in_bounds_m3 = 0;
+  double explored_out_of_bounds_m3 = 0;
+  double observed_ground_truth_m3 = 0;  // the ground-truth voxels hits have observed (SurfaceCoverage)
+  double coverage = 0;                  // observed_ground_truth_m3 / ground_truth_volume_m3, in [0, 1]
   double traveled_m = 0;
   double efficiency_m3_per_s = 0;
   long scans = 0;
@@ -85,6 +92,7 @@ struct EpisodeSummary {
   std::vector<Eigen::Vector3d> frontiers_left;   // remembered frontier nodes not visited at the end
   std::vector<Eigen::Vector3d> abandoned_goals;  // goals given up (blacklisted) during the run
   long safety_vetoes = 0;  // physics steps whose command the safety layer replaced
+  std::vector<std::string> config_layers;  // the config files and --set applied, in order (Config::layers)
   std::string status;  // running (while it runs) | complete | stuck | timeout | interrupted | terminated | error
   std::string reason;  // why the run ended, one line
   StageTimes stages;
@@ -167,8 +175,8 @@ void prepareRunDirectory(const std::string& dir, bool force);
 
 // Runs one episode with `autonomy`, writing the run directory as it goes
 // (metrics.csv, trajectory.csv, windows.csv, config.yaml; map.bt and
-// summary.json at the end). With a renderer and episode.snapshot_every_s > 0,
-// snapshots/<view>_<time>s.png every snapshot_every_s of sim time and at the end.
+// summary.json at the end). With a renderer, snapshots/<view>_<time>s.png at the end
+// and, when episode.snapshot_every_s > 0, every snapshot_every_s of sim time.
 // Faults during the run end it with status `error` (the summary is still
 // written); set-up errors throw.
 EpisodeSummary runEpisode(const World& world, const Config& config, const EpisodeOptions& options,
@@ -181,7 +189,7 @@ std::string snapshotName(ViewKind view, double time_s);
 // the OSMesa renderer when snapshots are on, and runEpisode.
 EpisodeSummary runExploration(const World& world, const Config& config, const EpisodeOptions& options);
 
-// summary.json text (keys documented in the architecture notes).
+// summary.json text, written by nlohmann-json (every key documented in the README).
 std::string summaryToJson(const EpisodeSummary& s);
 
 }  // namespace explore

@@ -183,7 +183,8 @@ EpisodeSummary runExploration(const World& world, const Config& config, const Ep
   bounds.max = world.bounds.max().head<2>();
   auto autonomy = makeExplorationAutonomy(config, options.detector, options.seed, bounds);
   std::unique_ptr<Renderer> renderer;
-  if (config.episode.snapshot_every_s > 0) renderer = makeOsmesaRenderer(world, config.render);
+  // Always: the final snapshot is written even with episode.snapshot_every_s 0.
+  renderer = makeOsmesaRenderer(world, config.render);
   return runEpisode(world, config, options, *autonomy, renderer.get());
 }
 

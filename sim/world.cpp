@@ -44,6 +44,7 @@
 #include "sim/world.hpp"
 
 #include "sim/config.hpp"
+#include "sim/suggest.hpp"
 #include "sim/tessellate.hpp"
 #include "sim/world_geometry.hpp"
 
@@ -51,6 +52,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -375,7 +377,7 @@ TriangleMesh tessellateItem(const Reader& r, const Limits& L, const YAML::Node& 
 
 // Lifts a start position onto the ground and checks that the vehicle fits there.
 Pose placeStart(const Reader& r, const TriangleMesh& mesh, const geom::VerticalIndex& index, double x, double y,
-                double yaw, std::optional<double> given_z) {
+                double yaw, std::optional<double> given_z, const std::vector<WorldItem>& items) {
   std::optional<geom::VerticalIndex::Crossing> ground =
       given_z ? index.groundBelow(x, y, *given_z + kGivenZSlack) : index.lowestGround(x, y);
   std::ostringstream where;
@@ -407,6 +409,12 @@ Pose placeStart(const Reader& r, const TriangleMesh& mesh, const geom::VerticalI
       std::ostringstream s;
       s << "start pose is inside an obstacle: the vehicle's footprint at " << where.str() << " on the ground at z "
         << ground->z << " touches triangle " << i;
+      for (const WorldItem& it : items)
+        if (std::size_t(i) >= it.first_triangle && std::size_t(i) < it.first_triangle + it.triangle_count) {
+          s << " of item " << it.index << " (" << it.type << (it.tag.empty() ? "" : ", tag '" + it.tag + "'")
+            << ")";
+          break;
+        }
       r.fail("start", s.str());
     }
   }
@@ -431,6 +439,33 @@ std::string resolveWorldPath(const std::string& name_or_path) {
                        name_or_path.find('.') == std::string::npos;
   return is_name ? sourceRoot() + "/worlds/" + name_or_path + ".yaml" : name_or_path;
 }
+
+std::vector<std::string> shippedWorlds() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(sourceRoot() + "/worlds", ec))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+namespace {
+
+// A name that is not a shipped world: the error says which are, and the closest one.
+void checkWorldName(const std::string& name_or_path) {
+  const std::string path = resolveWorldPath(name_or_path);
+  if (path == name_or_path) return;  // a path
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) return;
+  const std::vector<std::string> names = shippedWorlds();
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw WorldError("unknown world '" + name_or_path + "'" + didYouMean(name_or_path, names) +
+                   "; the shipped worlds are " + list + " (explore worlds lists them), or give the path of a "
+                   "world YAML file");
+}
+
+}  // namespace
 
 namespace {
 
@@ -485,12 +520,14 @@ void checkDerivedGrids(const Reader& r, const Limits& L, const World& w) {
        "the ground-truth volume (0.5 m voxel tests per triangle)");
 }
 
-World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L);
+World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L,
+                      bool lenient_start);
 
 }  // namespace
 
-World loadWorld(const std::string& name_or_path, const Limits& limits) {
-  const std::string path = resolveWorldPath(name_or_path);
+namespace {
+
+std::string readWorldText(const std::string& path) {
   Reader r(path);
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) r.fail("", "cannot open world file");
@@ -500,13 +537,50 @@ World loadWorld(const std::string& name_or_path, const Limits& limits) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) r.fail("", "cannot read world file");
-  return parseWorld(text.str(), path, limits);
+  return text.str();
+}
+
+}  // namespace
+
+World loadWorld(const std::string& name_or_path, const Limits& limits) {
+  checkWorldName(name_or_path);
+  const std::string path = resolveWorldPath(name_or_path);
+  return parseWorld(readWorldText(path), path, limits);
+}
+
+WorldHeader readWorldHeader(const std::string& name_or_path) {
+  checkWorldName(name_or_path);
+  const std::string path = resolveWorldPath(name_or_path);
+  Reader r(path);
+  WorldHeader h;
+  try {
+    const YAML::Node root = YAML::Load(readWorldText(path));
+    if (!root.IsMap()) r.fail("", "expected a mapping of name, description, bounds, start, items");
+    h.name = r.string(r.require(root, "name", ""), "name");
+    if (root["description"]) h.description = r.string(root["description"], "description");
+    if (root["profile"]) h.profile = r.string(root["profile"], "profile");
+  } catch (const YAML::Exception& e) {
+    r.fail("", "malformed YAML: " + e.msg);
+  }
+  return h;
+}
+
+World loadWorldForInfo(const std::string& name_or_path, const Limits& limits) {
+  checkWorldName(name_or_path);
+  const std::string path = resolveWorldPath(name_or_path);
+  Reader r(path);
+  try {
+    return parseWorldNodes(r, readWorldText(path), path, limits, true);
+  } catch (const YAML::Exception& e) {
+    r.leaveItem();
+    r.fail("", "malformed YAML: " + e.msg);
+  }
 }
 
 World parseWorld(const std::string& text, const std::string& path, const Limits& L) {
   Reader r(path);
   try {
-    return parseWorldNodes(r, text, path, L);
+    return parseWorldNodes(r, text, path, L, false);
   } catch (const YAML::Exception& e) {
     // A conversion the checks above did not foresee: still one line naming the file.
     r.leaveItem();
@@ -516,7 +590,8 @@ World parseWorld(const std::string& text, const std::string& path, const Limits&
 
 namespace {
 
-World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L) {
+World parseWorldNodes(Reader& r, const std::string& text, const std::string& path, const Limits& L,
+                      bool lenient_start) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -525,13 +600,23 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
                    std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) r.fail("", "expected a mapping of name, description, bounds, start, items");
-  r.checkKeys(root, {"name", "description", "bounds", "start", "items"}, "");
+  r.checkKeys(root, {"name", "description", "profile", "bounds", "start", "items"}, "");
 
   World w;
   w.source_path = path;
   w.name = r.string(r.require(root, "name", ""), "name");
   if (w.name.empty()) r.fail("name", "must not be empty");
   if (root["description"]) w.description = r.string(root["description"], "description");
+  if (root["profile"]) {
+    w.profile = r.string(root["profile"], "profile");
+    const std::vector<std::string> known = configProfiles();
+    if (std::find(known.begin(), known.end(), w.profile) == known.end()) {
+      std::string list;
+      for (const auto& p : known) list += (list.empty() ? "" : ", ") + p;
+      r.fail("profile", "unknown config profile '" + w.profile + "' (no config/worlds/" + w.profile +
+                            ".yaml; there are: " + list + ")");
+    }
+  }
 
   const YAML::Node b = r.require(root, "bounds", "");
   r.checkKeys(b, {"min", "max"}, "bounds");
@@ -548,8 +633,11 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
   const double syaw = s["yaw_deg"] ? r.number(s["yaw_deg"], "start.yaw_deg") * kDeg : 0.0;
   std::optional<double> sz;
   if (s["z"]) sz = r.number(s["z"], "start.z");
-  if (sx < bmin.x() || sx > bmax.x() || sy < bmin.y() || sy > bmax.y())
-    r.fail("start", "start pose lies outside the bounds");
+  std::string start_error;
+  if (sx < bmin.x() || sx > bmax.x() || sy < bmin.y() || sy > bmax.y()) {
+    if (!lenient_start) r.fail("start", "start pose lies outside the bounds");
+    start_error = path + ": key 'start': start pose lies outside the bounds";
+  }
 
   const YAML::Node items = r.require(root, "items", "");
   if (!items.IsSequence() || items.size() == 0) r.fail("items", "expected a non-empty list of items");
@@ -634,13 +722,26 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
 
   checkDerivedGrids(r, L, w);
   const geom::VerticalIndex index(w.mesh, 2.0);
-  w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz);
+  if (!lenient_start) {
+    w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz, w.items);
+    return w;
+  }
+  w.start.position = Eigen::Vector3d(sx, sy, sz.value_or(0.0));
+  w.start.yaw = syaw;
+  w.start_error = start_error;
+  if (start_error.empty()) {
+    try {
+      w.start = placeStart(r, w.mesh, index, sx, sy, syaw, sz, w.items);
+    } catch (const WorldError& e) {
+      w.start_error = e.what();
+    }
+  }
   return w;
 }
 
 }  // namespace
 
-double groundTruthSurfaceVolume(const World& world, double voxel) {
+std::vector<VoxelIndex> groundTruthVoxels(const World& world, double voxel) {
   // Voxel k covers [k v, (k+1) v) on each axis, like floor(p / v) in the metric: the box
   // tested is closed, shrunk by a hair on its upper sides, so a floor at z = 0 counts once.
   const double eps = 1e-7 * voxel;
@@ -655,13 +756,13 @@ double groundTruthSurfaceVolume(const World& world, double voxel) {
   // Only voxels the mesh can touch matter, so the bounds are first clipped to the
   // mesh's box (in double: bounds may be huge, and a long cannot hold every double).
   const auto& mesh = world.mesh;
-  if (mesh.triangles.empty()) return 0;
+  if (mesh.triangles.empty()) return {};
   const Eigen::AlignedBox3d mesh_box = mesh.bounds();
   Eigen::Matrix<long, 3, 1> kmin, kmax;
   for (int a = 0; a < 3; ++a) {
     const double lo = std::max(std::ceil(bmin[a] / voxel - 0.5), std::floor(mesh_box.min()[a] / voxel) - 1);
     const double hi = std::min(std::floor(bmax[a] / voxel - 0.5), std::floor(mesh_box.max()[a] / voxel) + 1);
-    if (!(lo <= hi) || !(std::abs(lo) < 1e15) || !(std::abs(hi) < 1e15)) return 0;
+    if (!(lo <= hi) || !(std::abs(lo) < 1e15) || !(std::abs(hi) < 1e15)) return {};
     kmin[a] = static_cast<long>(lo);
     kmax[a] = static_cast<long>(hi);
   }
@@ -682,7 +783,17 @@ double groundTruthSurfaceVolume(const World& world, double voxel) {
           if (geom::triangleBoxOverlap(centre, half, a, b, c)) keys.insert(key(x, y, z));
         }
   }
-  return static_cast<double>(keys.size()) * voxel * voxel * voxel;
+  std::vector<std::uint64_t> sorted(keys.begin(), keys.end());
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<VoxelIndex> out;
+  out.reserve(sorted.size());
+  const auto unpack = [](std::uint64_t k, int shift) { return long((k >> shift) & ((1ULL << 21) - 1)) - (1L << 20); };
+  for (std::uint64_t k : sorted) out.emplace_back(unpack(k, 42), unpack(k, 21), unpack(k, 0));
+  return out;
+}
+
+double groundTruthSurfaceVolume(const World& world, double voxel) {
+  return static_cast<double>(groundTruthVoxels(world, voxel).size()) * voxel * voxel * voxel;
 }
 
 }  // namespace explore
