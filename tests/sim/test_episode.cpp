@@ -360,7 +360,7 @@ TEST(Episode, SameSeedIsByteIdenticalAnotherSeedDiffers) {
 TEST(Episode, ThreadCountDoesNotChangeTheRunsFiles) {
   std::vector<std::string> dirs;
   for (int threads : {1, 2, 8}) {
-    Config c = loadRunConfig("room", "dsvp", {}, {});
+    Config c = loadRunConfig("", "dsvp", {}, {});
     c.episode.duration_s = 20.0;
     c.episode.snapshot_every_s = 5.0;
     EpisodeOptions o;
