@@ -205,7 +205,8 @@ class Episode {
                           ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz))
                           : 0;
     checkpoint_every_ = std::max(1L, std::lround(kCheckpointEvery_s * hz));
-    map_.setThreads(runThreads(options.threads));
+    // The map's split ray traversal (OccupancyMap::setThreads) stays off: bench_map
+    // measured it no faster than one thread (ratio 1.00-1.03 per world, quiet machine).
   }
 
   EpisodeSummary run() {
