@@ -30,6 +30,11 @@ struct ExplorationPlanner::Impl {
   std::set<int> frontiers;    // nodes with gain > 0, in index order (deterministic)
   std::vector<int> local;     // frontier nodes of the latest window
   std::vector<Eigen::Vector3d> blacklist;
+  std::vector<int> tries;  // per blacklist entry: how often its position was already retried
+  // Lifted entries (position, retries so far): a goal abandoned again near one of them
+  // inherits its count, so that each place is retried at most retry_abandoned times.
+  std::vector<std::pair<Eigen::Vector3d, int>> lifted;
+  double last_lift = -kInf;
   std::vector<std::pair<int, int>> removed;  // edges the view found blocked (restored as a last resort)
   std::set<std::pair<int, int>> driven;      // edges the robot drove along: never removed
   int last_visited = -1;                     // roadmap node the robot last passed
@@ -37,7 +42,7 @@ struct ExplorationPlanner::Impl {
   Eigen::Vector3d wedge_pos = Eigen::Vector3d::Constant(kInf);
   double wedge_yaw = 0.0, wedge_since = 0.0, recover_until = -kInf;
   long recoveries = 0;
-  int wedges_this_goal = 0;
+  int wedges = 0;  // wedges so far in the run (see PlannerParams::wedge_abandon)
   Eigen::Vector3d last_mark = Eigen::Vector3d::Constant(kInf);
   double last_restore = -kInf;
   std::map<int, double> skip_until;  // goals whose path was found blocked: not before this time
@@ -95,6 +100,36 @@ struct ExplorationPlanner::Impl {
       frontiers.insert(node);
     else
       frontiers.erase(node);
+  }
+
+  void abandonGoal() {
+    int n = 0;
+    const double r2 = pp.blacklist_radius * pp.blacklist_radius;
+    for (const auto& l : lifted)
+      if ((l.first - goal_pos).squaredNorm() <= r2) n = std::max(n, l.second);
+    blacklist.push_back(goal_pos);
+    tries.push_back(n);
+    ++abandoned;
+    clearGoal();
+  }
+
+  // Only frontiers beside abandoned goals are left: lift the entries that may still be
+  // retried (once per stuck_time). True when any was lifted.
+  bool liftBlacklist(double time_s) {
+    if (time_s - last_lift < pp.stuck_time) return false;
+    bool any = false;
+    for (size_t k = 0; k < blacklist.size();) {
+      if (tries[k] < pp.retry_abandoned) {
+        lifted.emplace_back(blacklist[k], tries[k] + 1);
+        blacklist.erase(blacklist.begin() + static_cast<long>(k));
+        tries.erase(tries.begin() + static_cast<long>(k));
+        any = true;
+      } else {
+        ++k;
+      }
+    }
+    if (any) last_lift = time_s;
+    return any;
   }
 
   void clearGoal() {
@@ -364,6 +399,16 @@ struct ExplorationPlanner::Impl {
         sp = dijkstra(graph, st);
         best = best_of(frontiers);
       }
+      // Nothing open is left but frontiers beside abandoned goals: try those goals again.
+      if (best < 0 && !keep_relocating && remaining == 0 && !st.empty() && !blacklist.empty() &&
+          std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return !visited[static_cast<size_t>(n)]; }) &&
+          liftBlacklist(time_s)) {
+        sp = dijkstra(graph, st);
+        best = best_of(frontiers);
+        remaining = 0;
+        for (int n : frontiers) remaining += open(n);
+        ++stats.blacklist_lifts;
+      }
       stats.frontiers_remembered = remaining;
 
       int chosen = best;
@@ -530,7 +575,7 @@ struct ExplorationPlanner::Impl {
 
   // The vehicle could not drive on, whatever the view says (an obstacle it does
   // not show): the roadmap edges leading ahead from the nearest node go, and the
-  // wedge_abandon-th wedge on the way to one goal abandons it as stuck handling does.
+  // wedge_abandon-th wedge of the run, and every one after it, abandons the goal (PlannerParams).
   void onWedged(const Pose& robot, const Eigen::Vector3d& rp, double time_s) {
     const Eigen::Vector2d heading(std::cos(robot.yaw), std::sin(robot.yaw));
     for (int u : graph.within(rp, pp.merge_radius + 0.5)) {
@@ -545,11 +590,7 @@ struct ExplorationPlanner::Impl {
         ++stats.edges_removed;
       }
     }
-    if (has_goal && ++wedges_this_goal >= pp.wedge_abandon && pp.wedge_abandon > 0) {
-      blacklist.push_back(goal_pos);
-      ++abandoned;
-      clearGoal();
-    }
+    if (has_goal && ++wedges >= pp.wedge_abandon && pp.wedge_abandon > 0) abandonGoal();
     (void)time_s;
   }
 
@@ -567,9 +608,7 @@ struct ExplorationPlanner::Impl {
     if (rem < best_remaining - pp.stuck_progress || best_remaining == kInf) best_remaining = rem, progress = true;
     if (progress) last_progress = time_s;
     if (time_s - last_progress >= pp.stuck_time) {
-      blacklist.push_back(goal_pos);
-      ++abandoned;
-      clearGoal();
+      abandonGoal();
       return {};
     }
     return follower.command(robot);

@@ -38,6 +38,7 @@ struct PlannerStats {
   long local_frontiers = 0;        // open frontiers of this window
   long frontiers_remembered = 0;   // open frontiers anywhere on the roadmap
   long goal_changes = 0;           // 1 when a new goal was chosen
+  long blacklist_lifts = 0;        // 1 when abandoned goals were made selectable again
   bool relocating = false;         // the goal was chosen among remembered frontiers
   double path_length = 0.0;        // m, roadmap path to the goal (incl. the robot's start edge)
 };

@@ -18,10 +18,22 @@ struct PlannerParams {
   double stuck_time = 20.0;        // s of sim time without progress before a goal is abandoned
   double stuck_progress = 0.5;     // m; progress needed within stuck_time
   double blacklist_radius = 2.0;   // m; frontiers near an abandoned goal are ignored
+  // Our choice: when only frontiers beside abandoned goals are left, those goals are
+  // tried again (at most once per stuck_time), each position this many times; 0 = an
+  // abandoned goal is never retried (the earlier behaviour). A goal is often abandoned
+  // for a passing reason (a veto streak at a door, a stale view), and with the
+  // blacklist final, the default corridor run ended `stuck` with its last frontiers
+  // beside abandoned goals (README, "Known limits").
+  int retry_abandoned = 1;
   double wedge_time = 2.0;         // s commanded without moving (pressed against a wall) before backing off
   double recovery_time = 1.5;      // s of reversing to get free
   double recovery_speed = 0.3;     // m/s while reversing
-  int wedge_abandon = 2;           // wedges on the way to one goal before it is abandoned (0: never)
+  // Wedges of the run before a wedge also abandons its goal (0: never): the first
+  // wedge_abandon - 1 only back off, every later one abandons the goal it happened on.
+  // The count is per run, not per goal: counted per goal (reset at each new goal), the
+  // corridor/DSVP seed 2 robot shuttled at a door with a goal re-chosen every window and
+  // ended `stuck` at 568 s (coverage 0.43; per run: 1800 s, 0.95).
+  int wedge_abandon = 2;
   double complete_time = 5.0;      // s of sim time with no frontier anywhere before the run is complete
   // Honest end (our choice): frontiers left but the robot has not moved progress_distance
   // for no_progress_time: the run is stuck. Three goal abandonments (stuck_time each) fit in it.
@@ -41,6 +53,7 @@ struct PlannerParams {
     v("stuck_time", stuck_time);
     v("stuck_progress", stuck_progress);
     v("blacklist_radius", blacklist_radius);
+    v("retry_abandoned", retry_abandoned);
     v("wedge_time", wedge_time);
     v("recovery_time", recovery_time);
     v("recovery_speed", recovery_speed);

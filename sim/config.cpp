@@ -372,6 +372,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   positive("planner.connect_radius", c.planner.connect_radius);
   positive("planner.goal_reached", c.planner.goal_reached);
   nonneg("planner.blacklist_radius", c.planner.blacklist_radius);
+  nonneg("planner.retry_abandoned", c.planner.retry_abandoned);
   nonneg("planner.complete_time", c.planner.complete_time);
   if (!(c.planner.switch_ratio >= 1.0)) {
     std::ostringstream s;

@@ -176,6 +176,7 @@ TEST(ExplorationPlanner, EmptyWindowIsNotComplete) {
 TEST(ExplorationPlanner, AStuckRobotAbandonsAndBlacklistsItsGoal) {
   PlannerParams no_wedge;  // wedge recovery off: only the no-progress timer acts
   no_wedge.wedge_time = 1e9;
+  no_wedge.retry_abandoned = 0;  // an abandoned goal stays abandoned (see the retry test below)
   ExplorationPlanner p(no_wedge, FollowerParams{});
   WindowBuilder b;
   const int root = b.add(0, 0, -1);
@@ -221,6 +222,57 @@ TEST(ExplorationPlanner, AStuckRobotAbandonsAndBlacklistsItsGoal) {
   EXPECT_EQ(p.frontierCounts().abandoned, 3);
   EXPECT_NE(p.statusReason().find("no progress for 60 s"), std::string::npos) << p.statusReason();
   EXPECT_EQ(p.frontiersLeft().size(), 3u);
+}
+
+// With only frontiers beside abandoned goals left, the goals are tried again, each
+// place retry_abandoned times; a robot that still cannot get there ends stuck.
+TEST(ExplorationPlanner, AbandonedGoalsAreRetriedWhenNothingElseIsLeft) {
+  PlannerParams pp;
+  pp.wedge_time = 1e9;
+  pp.retry_abandoned = 1;
+  ExplorationPlanner p(pp, FollowerParams{});
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  b.frontier(b.chain(root, 10, 0), 100.0);
+  b.frontier(b.chain(root, -10, 0), 1.0);
+  auto abandon = [&](double from) {  // never moving: the goal goes after stuck_time
+    double t = from;
+    for (int k = 0; k <= 5000 && p.hasGoal(); ++k) p.command(at(0, 0), t = from + k * 0.005, 0.005);
+    return t;
+  };
+  update(p, b.w, at(0, 0), 0.0);
+  ASSERT_TRUE(p.hasGoal());
+  abandon(0.0);  // east abandoned at 20 s
+  update(p, b.w, at(0, 0), 20.5);
+  ASSERT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - node(-10, 0)).norm(), 1e-9);
+  abandon(20.5);  // west abandoned at 40.5 s: both blacklisted
+  EXPECT_EQ(p.blacklist().size(), 2u);
+  update(p, b.w, at(0, 0), 41.0);  // nothing open: both are lifted and east is chosen again
+  EXPECT_EQ(p.stats().blacklist_lifts, 1);
+  EXPECT_TRUE(p.blacklist().empty());
+  ASSERT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - node(10, 0)).norm(), 1e-9);
+  EXPECT_EQ(p.status(), PlannerStatus::Exploring);
+  // The robot has not moved since t = 0: the honest end still comes at no_progress_time.
+  update(p, b.w, at(0, 0), pp.no_progress_time);
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck);
+  // A moved robot: after the retries, both places are abandoned for good.
+  PlannerParams moving = pp;
+  moving.no_progress_time = 1e9;
+  ExplorationPlanner q(moving, FollowerParams{});
+  update(q, b.w, at(0, 0), 0.0);
+  double t = 0.0;
+  for (int round = 0; round < 4; ++round) {
+    for (int k = 0; k <= 5000 && q.hasGoal(); ++k) q.command(at(0, 0), t += 0.005, 0.005);
+    update(q, b.w, at(0, 0), t += 0.5);
+  }
+  EXPECT_EQ(q.goalsAbandoned(), 4);  // east, west, then each once more
+  EXPECT_FALSE(q.hasGoal());
+  update(q, b.w, at(0, 0), t += 30.0);
+  EXPECT_EQ(q.stats().blacklist_lifts, 0);
+  EXPECT_FALSE(q.hasGoal());
+  EXPECT_EQ(q.blacklist().size(), 2u);
 }
 
 TEST(ExplorationPlanner, AMovingRobotReachesItsGoal) {
