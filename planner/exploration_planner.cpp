@@ -328,11 +328,13 @@ struct ExplorationPlanner::Impl {
     for (int id : graph.within(rp, pp.goal_reached)) visited[static_cast<size_t>(id)] = 1;
 
     // Frontier nodes the current view refuses (a wall seen since they were
-    // sampled into unknown space) are no frontiers any more.
+    // sampled into unknown space) are no frontiers any more. Only those within
+    // frontier_check_range of the robot are judged (see PlannerParams).
     std::vector<int> invalid;
+    const double check_r2 = pp.frontier_check_range > 0.0 ? pp.frontier_check_range * pp.frontier_check_range : kInf;
     for (int n : frontiers) {
       const Eigen::Vector3d& q = graph.position(n);
-      if (!inRect(area, q)) continue;
+      if (!inRect(area, q) || (q - rp).head<2>().squaredNorm() > check_r2) continue;
       ++stats.edge_checks;
       if (!check(q, q)) invalid.push_back(n);
     }
@@ -352,6 +354,9 @@ struct ExplorationPlanner::Impl {
     // for stuck_time (else the detector re-adds the edge, the goal is chosen
     // again and the robot never moves), and the next best one is tried.
     long remaining = 0;
+    const auto countOpen = [&] {
+      return static_cast<long>(std::count_if(frontiers.begin(), frontiers.end(), [&](int n) { return open(n); }));
+    };
     for (int round = 0; round < 3; ++round) {
       bool planned_out = false;
       const std::vector<PathStart> st = starts(rp, check, area);
@@ -388,8 +393,7 @@ struct ExplorationPlanner::Impl {
         sp = dijkstra(graph, st);
         best = best_of(frontiers);
       }
-      remaining = 0;
-      for (int n : frontiers) remaining += open(n);
+      remaining = countOpen();
       // Open frontiers but none reachable: the removed edges may have been refused
       // by a transient view (once per stuck_time); stuck handling covers real blocks.
       if (best < 0 && !keep_relocating && remaining > 0 && !removed.empty() && time_s - last_restore >= pp.stuck_time) {
@@ -405,8 +409,7 @@ struct ExplorationPlanner::Impl {
           liftBlacklist(time_s)) {
         sp = dijkstra(graph, st);
         best = best_of(frontiers);
-        remaining = 0;
-        for (int n : frontiers) remaining += open(n);
+        remaining = countOpen();
         ++stats.blacklist_lifts;
       }
       stats.frontiers_remembered = remaining;

@@ -43,6 +43,15 @@ struct PlannerParams {
   int max_connections = 6;         // roadmap neighbours checked per new node (bounds update() cost)
   double revalidate_distance = 6.0;  // m of the planned path re-checked against the current view
   int shortcut_max_skip = 6;       // path smoothing: farthest waypoint tried for a straight shortcut
+  // Our choice: frontier nodes farther than this from the robot (x,y) are not dropped when
+  // the view refuses them; they are judged when the robot comes within it. The default is
+  // the mapping range (map.max_range, 15 m): farther out the view holds only what grazing
+  // rays left of the floor, at the view's edge. Without this range, corridor/Ada seed 3
+  // dropped 4534 frontier nodes in 1531 s, 1679 of them beyond 15 m, and left whole side
+  // corridors unvisited; over 10 seeds of 1800 s Ada's corridor coverage went from 0.63 to
+  // 0.82 with it, DSVP's stayed 0.91 (README). 0: every node in the view is judged (the
+  // earlier behaviour).
+  double frontier_check_range = 15.0;  // m
 
   template <class V>
   void visit(V& v) {
@@ -65,6 +74,7 @@ struct PlannerParams {
     v("max_connections", max_connections);
     v("revalidate_distance", revalidate_distance);
     v("shortcut_max_skip", shortcut_max_skip);
+    v("frontier_check_range", frontier_check_range);
   }
 };
 

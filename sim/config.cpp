@@ -374,6 +374,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("planner.blacklist_radius", c.planner.blacklist_radius);
   nonneg("planner.retry_abandoned", c.planner.retry_abandoned);
   nonneg("planner.complete_time", c.planner.complete_time);
+  nonneg("planner.frontier_check_range", c.planner.frontier_check_range);
   if (!(c.planner.switch_ratio >= 1.0)) {
     std::ostringstream s;
     s << origin << ": key 'planner.switch_ratio': must be >= 1, got " << c.planner.switch_ratio;

@@ -424,6 +424,36 @@ TEST(ExplorationPlanner, UnreachableFrontiersLeftAfterMovingEndComplete) {
       << p.statusReason();
 }
 
+TEST(ExplorationPlanner, FrontiersBeyondTheCheckRangeAreNotDroppedByTheView) {
+  // Frontiers at 5 m and 20 m east; the view refuses both spots (its turning-circle
+  // check). Within frontier_check_range (15 m) the near one is dropped; the far one is
+  // kept until the robot comes within the range. With range 0 both are dropped at once.
+  WindowBuilder b;
+  const int near = b.chain(b.add(0, 0, -1), 5, 0);
+  const int far = b.chain(near, 20, 0);
+  b.frontier(near, 10.0);
+  b.frontier(far, 50.0);
+  const EdgeCheck refuse = [](const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
+    if ((a - c).norm() > 1e-9) return true;
+    return (a - node(5, 0)).norm() > 1e-6 && (a - node(20, 0)).norm() > 1e-6;
+  };
+  for (const double range : {15.0, 0.0}) {
+    PlannerParams pp;
+    pp.frontier_check_range = range;
+    ExplorationPlanner p(pp, FollowerParams{});
+    update(p, b.w, at(0, 0), 0.0, refuse);
+    EXPECT_EQ(p.stats().frontiers_dropped, range > 0 ? 1 : 2) << range;
+    ASSERT_EQ(p.frontiersLeft().size(), range > 0 ? 1u : 0u) << range;
+    if (range == 0) continue;
+    EXPECT_LT((p.frontiersLeft()[0] - node(20, 0)).norm(), 1e-9);
+    EXPECT_TRUE(p.hasGoal());
+    // The robot drove to 10 m: the far frontier is 10 m away now, and judged.
+    update(p, WindowResult{}, at(10, 0), 5.0, refuse);
+    EXPECT_EQ(p.stats().frontiers_dropped, 1);
+    EXPECT_TRUE(p.frontiersLeft().empty());
+  }
+}
+
 TEST(ExplorationPlanner, ATurnInPlaceNeedsTheTurningCircle) {
   // The only route turns 90 deg at (3, 0): the follower turns on the spot there. The
   // check accepts the body along axis-parallel edges (no corner cutting); a zero-length
