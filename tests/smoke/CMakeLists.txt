@@ -10,13 +10,13 @@
 # terrain check or follower is fixed.
 set(SMOKE_DURATION 120)
 # Measured with the faithful detectors (Alg. 3's stop rule, DSVP's box edge check,
-# frontier-voxel bias, pruned graph and goal-to-goal cadence) and the body-shaped
-# edge checks, seed 1, 120 s; floors at 70%.
-set(SMOKE_MIN_corridor_ada 1403)  # measured: 2004 m^3
-set(SMOKE_MIN_corridor_dsvp 1735)  # measured: 2478 m^3
-set(SMOKE_MIN_forest_ada 6924)  # measured: 9891 m^3
+# frontier-voxel bias, pruned graph and goal-to-goal cadence), the body-shaped
+# edge checks and planner.frontier_check_range, seed 1, 120 s; floors at 70%.
+set(SMOKE_MIN_corridor_ada 1769)  # measured: 2528 m^3
+set(SMOKE_MIN_corridor_dsvp 2415)  # measured: 3450 m^3
+set(SMOKE_MIN_forest_ada 6753)  # measured: 9647 m^3
 set(SMOKE_MIN_forest_dsvp 7408)  # measured: 10583 m^3
-set(SMOKE_MIN_garage_ada 5327)  # measured: 7610 m^3
+set(SMOKE_MIN_garage_ada 4592)  # measured: 6560 m^3
 set(SMOKE_MIN_garage_dsvp 6787)  # measured: 9696 m^3
 # The worlds of issue 13 (0.8-0.9 m doors, 19-20 deg slopes, 5 cm curbs). In the office
 # no edge passes the 0.8-0.9 m doors with terrain.body_margin 0.15 (README, known
@@ -25,12 +25,12 @@ set(SMOKE_MIN_garage_dsvp 6787)  # measured: 9696 m^3
 set(SMOKE_MIN_office_ada 98)  # measured: 140 m^3
 set(SMOKE_MIN_office_dsvp 324)  # measured: 463 m^3
 set(SMOKE_ALLOW_STUCK_office ON)
-set(SMOKE_MIN_decks_ada 2031)  # measured: 2901 m^3
-set(SMOKE_MIN_decks_dsvp 1946)  # measured: 2780 m^3
-set(SMOKE_MIN_hillside_ada 1127)  # measured: 1610 m^3
-set(SMOKE_MIN_hillside_dsvp 1051)  # measured: 1501 m^3
+set(SMOKE_MIN_decks_ada 1983)  # measured: 2834 m^3
+set(SMOKE_MIN_decks_dsvp 1950)  # measured: 2787 m^3
+set(SMOKE_MIN_hillside_ada 1084)  # measured: 1549 m^3
+set(SMOKE_MIN_hillside_dsvp 1051)  # measured: 1502 m^3
 # The two ablations in one world.
-set(SMOKE_MIN_corridor_ada-window 1780)  # measured: 2543 m^3
+set(SMOKE_MIN_corridor_ada-window 1836)  # measured: 2624 m^3
 set(SMOKE_MIN_corridor_ada-sampling 2098)  # measured: 2997 m^3
 
 function(smoke_run world detector)
