@@ -144,8 +144,11 @@ struct ExplorationPlanner::Impl {
   // merge_radius). When none of them leads anywhere (the view cannot confirm the
   // robot's surroundings, or only an isolated root was added), the nearest
   // connected nodes are trusted by proximity, so that relocation still works.
-  std::vector<PathStart> starts(const Eigen::Vector3d& rp, const EdgeCheck& check, const Rect& area) const {
+  // checked: set to whether a start was accepted by the check (not only by proximity).
+  std::vector<PathStart> starts(const Eigen::Vector3d& rp, const EdgeCheck& check, const Rect& area,
+                                bool* checked = nullptr) const {
     std::vector<PathStart> out;
+    if (checked) *checked = false;
     if (graph.empty()) return out;
     const auto near = graph.within(rp, pp.connect_radius);
     bool connected = false;
@@ -159,6 +162,7 @@ struct ExplorationPlanner::Impl {
       out.push_back({id, (q - rp).norm()});
       connected |= !graph.arcs(id).empty();
     }
+    if (checked) *checked = !out.empty();
     if (connected) return out;
     // The view refuses the straight line from the robot (its footprint touches a
     // flagged cell): accept nodes that are valid and reached by a line that is
@@ -278,6 +282,23 @@ struct ExplorationPlanner::Impl {
     return astar(graph, st, goal);
   }
 
+  // A remembered frontier node is still one the robot can stand on (frontier_check).
+  bool frontierValid(int n, const EdgeCheck& check) {
+    const Eigen::Vector3d& q = graph.position(n);
+    ++stats.edge_checks;
+    if (pp.frontier_check != "body") return check(q, q);
+    if (check(q, q)) return true;
+    for (const Arc& a : graph.arcs(n)) {
+      const Eigen::Vector3d d = q - graph.position(a.to);
+      const double len = d.head<2>().norm();
+      if (len < 1e-6) continue;
+      ++stats.edge_checks;
+      // A short edge ending at q: the body at q heading along the arc.
+      if (check(q - d * (0.01 / len), q)) return true;
+    }
+    return false;
+  }
+
   void update(const WindowResult& window, const EdgeCheck& check, const Rect& area, double sensor_h,
               const Pose& robot, double time_s) {
     sensor_height = sensor_h;
@@ -335,8 +356,7 @@ struct ExplorationPlanner::Impl {
     for (int n : frontiers) {
       const Eigen::Vector3d& q = graph.position(n);
       if (!inRect(area, q) || (q - rp).head<2>().squaredNorm() > check_r2) continue;
-      ++stats.edge_checks;
-      if (!check(q, q)) invalid.push_back(n);
+      if (!frontierValid(n, check)) invalid.push_back(n);
     }
     for (int n : invalid) setGain(n, 0.0);
     if (!invalid.empty())
@@ -494,6 +514,14 @@ struct ExplorationPlanner::Impl {
       }
     } else if (time_s - idle_since >= (counts.left == 0 ? pp.complete_time : pp.stuck_time)) {
       status = PlannerStatus::Complete;
+      // Frontiers left but none reachable, and no edge out of the robot's own spot
+      // passes the check (its tree is the root alone): the robot is boxed in, and what
+      // it cannot reach says nothing about the world.
+      if (counts.left > 0 && !counts.checked_start) {
+        status = PlannerStatus::Stuck;
+        reason = "boxed in: no roadmap edge out of the robot's spot passes the view's check; " + left;
+        return;
+      }
       if (!ever_reachable)
         reason = "nothing to explore from the start: no reachable frontier was ever found (" + left + ")";
       else if (counts.left == 0)
@@ -507,7 +535,7 @@ struct ExplorationPlanner::Impl {
   // robot (full Dijkstra from its start nodes), beside abandoned goals.
   void count(const Eigen::Vector3d& rp, const EdgeCheck& check, const Rect& area) {
     counts = FrontierCounts{};
-    const std::vector<PathStart> st = starts(rp, check, area);
+    const std::vector<PathStart> st = starts(rp, check, area, &counts.checked_start);
     const ShortestPaths sp = st.empty() ? ShortestPaths{} : dijkstra(graph, st);
     for (int n : frontiers) {
       if (visited[static_cast<size_t>(n)]) continue;

@@ -25,6 +25,7 @@ struct FrontierCounts {
   long left = 0;         // remembered frontier nodes not yet visited (blacklisted ones included)
   long reachable = 0;    // of these, reachable on the roadmap from the robot
   long abandoned = 0;    // of these, near an abandoned (blacklisted) goal
+  bool checked_start = false;  // the check accepted an edge from the robot to a start node
 };
 
 // What the latest update() did (for logs and tests).

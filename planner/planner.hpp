@@ -52,6 +52,10 @@ struct PlannerParams {
   // 0.82 with it, DSVP's stayed 0.91 (README). 0: every node in the view is judged (the
   // earlier behaviour).
   double frontier_check_range = 15.0;  // m
+  // How a frontier node within that range is judged. "turn": the turning circle at its cell
+  // (the robot may turn in place there). "body": the body oriented along any of its roadmap
+  // edges (the robot can drive onto it along that edge).
+  std::string frontier_check = "turn";
 
   template <class V>
   void visit(V& v) {
@@ -75,6 +79,7 @@ struct PlannerParams {
     v("revalidate_distance", revalidate_distance);
     v("shortcut_max_skip", shortcut_max_skip);
     v("frontier_check_range", frontier_check_range);
+    v("frontier_check", frontier_check);
   }
 };
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <cmath>
 
 namespace explore {
@@ -403,6 +404,30 @@ TEST(ExplorationPlanner, ARobotThatNeverMovedIsNotComplete) {
   EXPECT_EQ(q.statusReason(), "no frontier left");
 }
 
+TEST(ExplorationPlanner, BoxedInWithFrontiersLeftIsStuckNotComplete) {
+  // As below (it drove 4 m, a frontier is left on an island it cannot reach), but the
+  // view refuses every edge out of the robot's spot (pressed against a wall: its tree
+  // is the root alone): stuck after stuck_time, not complete.
+  WindowBuilder b;
+  b.frontier(b.chain(b.add(0, 0, -1), 4, 0), 10.0);
+  ExplorationPlanner p = makePlanner();
+  update(p, b.w, at(0, 0), 0.0);
+  const EdgeCheck boxed = [](const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
+    return (a - node(4, 0)).head<2>().norm() > 0.1 && (c - node(4, 0)).head<2>().norm() > 0.1;
+  };
+  WindowBuilder c;
+  c.add(4, 0, -1);
+  c.frontier(c.chain(c.add(20, 0, -1), 22, 0), 50.0);
+  update(p, c.w, at(4, 0), 10.0, boxed);
+  EXPECT_FALSE(p.hasGoal());
+  update(p, c.w, at(4, 0), 10.0 + PlannerParams{}.stuck_time - 0.5, boxed);
+  EXPECT_EQ(p.status(), PlannerStatus::Exploring);
+  update(p, c.w, at(4, 0), 10.0 + PlannerParams{}.stuck_time, boxed);
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck);
+  EXPECT_FALSE(p.frontierCounts().checked_start);
+  EXPECT_NE(p.statusReason().find("boxed in"), std::string::npos) << p.statusReason();
+}
+
 TEST(ExplorationPlanner, UnreachableFrontiersLeftAfterMovingEndComplete) {
   // Explored its own part (it drove 4 m); a frontier remains on a roadmap island
   // it cannot reach: complete after stuck_time, and the reason says what is left.
@@ -451,6 +476,33 @@ TEST(ExplorationPlanner, FrontiersBeyondTheCheckRangeAreNotDroppedByTheView) {
     update(p, WindowResult{}, at(10, 0), 5.0, refuse);
     EXPECT_EQ(p.stats().frontiers_dropped, 1);
     EXPECT_TRUE(p.frontiersLeft().empty());
+  }
+}
+
+TEST(ExplorationPlanner, BodyFrontierCheckKeepsANodeTheRobotCanDriveOnto) {
+  // Frontiers at (5, 0), reached along x, and (0, 5), reached along y. The view refuses
+  // the turning circle at both, and the body at either only when it heads along y.
+  // "turn" drops both; "body" keeps the one the robot can drive onto along its edge.
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  b.frontier(b.chain(root, 5, 0), 10.0);
+  b.frontier(b.chain(root, 0, 5), 10.0);
+  const EdgeCheck check = [](const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
+    const double len = (a - c).norm();
+    if (len < 1e-9) return (a - node(5, 0)).norm() > 1e-6 && (a - node(0, 5)).norm() > 1e-6;
+    if (len < 0.1) return std::abs(a.y() - c.y()) < 1e-9;  // the body at the node: along x only
+    return true;
+  };
+  for (const std::string rule : {"turn", "body"}) {
+    PlannerParams pp;
+    pp.frontier_check = rule;
+    ExplorationPlanner p(pp, FollowerParams{});
+    update(p, b.w, at(0, 0), 0.0, check);
+    EXPECT_EQ(p.stats().frontiers_dropped, rule == "turn" ? 2 : 1) << rule;
+    ASSERT_EQ(p.frontiersLeft().size(), rule == "turn" ? 0u : 1u) << rule;
+    if (rule == "body") {
+      EXPECT_LT((p.frontiersLeft()[0] - node(5, 0)).norm(), 1e-9);
+    }
   }
 }
 
