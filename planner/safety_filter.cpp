@@ -33,7 +33,7 @@ void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const
     for (int ix = x0; ix <= x1; ++ix)
       if (view.at(ix, iy).obstacle) {
         const Eigen::Vector2d c = view.cellCentre(ix, iy);
-        cells_.emplace_back(c.x(), c.y(), 0.5 * s);
+        cells_.emplace_back(c.x(), c.y(), p_.view_cell_extent * 0.5 * s);
       }
 }
 

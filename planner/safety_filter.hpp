@@ -7,10 +7,10 @@
 // view. Slower arcs (1/2, 1/4, 1/8 of the speed), turning in place (either way
 // round), driving straight on and stopping are tried instead, in that order.
 //
-// Why: the roadmap edges are checked with a circular footprint, but the follower
-// strays from them (arcs while it turns, corners), edges are checked once and
-// kept, and thin trunks (0.26 m in the forest) fill a single 0.35 m cell. Without
-// this layer long runs touched trunks and corners a few times per 10 minutes.
+// Why: the roadmap edges are checked once and kept, on the view's 0.3-0.35 m cells,
+// but the follower strays from them (arcs while it turns, corners), and thin trunks
+// (0.26 m in the forest) fill a single cell. Without this layer long runs touched
+// trunks and corners a few times per 10 minutes.
 #include "detector/local_view.hpp"
 #include "detector/types.hpp"
 #include "planner/obstacle_grid.hpp"
@@ -23,16 +23,23 @@ namespace explore {
 
 struct SafetyParams {
   bool enabled = true;
-  // m between an obstacle cell (its centre less half a cell) and the body rectangle.
-  // Our choice: the planner's footprint (0.65 m around the centre) leaves 0.23 m from
-  // a view cell's centre to the corners of a 0.6 m body, i.e. 0.06 m past its half cell;
-  // at the sides 0.35 m. Fine grid cells (0.05 m half) keep 0.12 m more.
+  // m between an obstacle cell (see view_cell_extent) and the body rectangle. Our
+  // choice: runs plan edges with 0.15 m of body margin (config/base.yaml), so the
+  // follower may stray 0.05 m from a path before the layer steps in.
   double clearance = 0.1;
   double hold_s = 0.25;    // s a candidate command is assumed held before braking (replanned every tick)
   double step_s = 0.05;    // s between rolled-out poses
   double tolerance = 0.01; // m; closer than the clearance, a command that comes no closer than this goes (down to escape_min)
   double escape_s = 2.0;      // s held at a stop with a motion wanted: then the least bad motion goes
   double escape_min = 0.02;   // m; ... but only when it keeps at least this gap
+  // Share of an obstacle column of the 2.5D view (of its half cell) that counts as
+  // obstacle; fine grid cells always count whole. Our choice: 0, its centre, as the
+  // planner's body check reads a cell (an occupied voxel holds its surface anywhere
+  // within it; the centre is the unbiased estimate), and the fine grid has the seen
+  // walls to 0.1 m. With 1 (the whole 0.3 m cell, as before) the layer kept the robot
+  // up to 0.15 m farther from walls than the paths it was given: corridor, 10 seeds x
+  // 1800 s, vetoes per run Ada 29957 -> 8187, DSVP 32543 -> 6390 with 0 (README).
+  double view_cell_extent = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -43,6 +50,7 @@ struct SafetyParams {
     v("tolerance", tolerance);
     v("escape_s", escape_s);
     v("escape_min", escape_min);
+    v("view_cell_extent", view_cell_extent);
   }
 };
 

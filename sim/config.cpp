@@ -350,6 +350,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   oneOf("rrt.edge_check", c.rrt.edge_check, {"box", "view"});
   oneOf("gain.fov_rule", c.gain.fov_rule, {"code", "symmetric", "off"});
   oneOf("episode.window_cadence", c.episode.window_cadence, {"goal", "period"});
+  oneOf("planner.frontier_check", c.planner.frontier_check, {"turn", "body"});
   positive("rrt.loop_count_factor", c.rrt.loop_count_factor);
   nonneg("rrt.edge_box_x", c.rrt.edge_box_x);
   nonneg("rrt.edge_box_y", c.rrt.edge_box_y);
@@ -375,6 +376,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("planner.retry_abandoned", c.planner.retry_abandoned);
   nonneg("planner.complete_time", c.planner.complete_time);
   nonneg("planner.frontier_check_range", c.planner.frontier_check_range);
+  unit("safety.view_cell_extent", c.safety.view_cell_extent);
   if (!(c.planner.switch_ratio >= 1.0)) {
     std::ostringstream s;
     s << origin << ": key 'planner.switch_ratio': must be >= 1, got " << c.planner.switch_ratio;

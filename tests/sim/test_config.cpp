@@ -127,6 +127,15 @@ TEST(Config, NegativeResolutionRejected) {
   EXPECT_NE(e.find("> 0"), std::string::npos) << e;
 }
 
+TEST(Config, PlannerAndSafetyChoicesRangeChecked) {
+  std::string e = errorOf("planner:\n  frontier_check: circle\n");
+  EXPECT_NE(e.find("planner.frontier_check"), std::string::npos) << e;
+  EXPECT_NE(e.find("turn, body"), std::string::npos) << e;
+  e = errorOf("safety:\n  view_cell_extent: 1.5\n");
+  EXPECT_NE(e.find("safety.view_cell_extent"), std::string::npos) << e;
+  EXPECT_EQ(errorOf("planner:\n  frontier_check: body\nsafety:\n  view_cell_extent: 0.5\n"), "");
+}
+
 TEST(Config, SetAssignment) {
   Config c;
   applyConfigSet(c, "ada.tau=80");

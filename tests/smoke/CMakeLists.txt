@@ -11,27 +11,28 @@
 set(SMOKE_DURATION 120)
 # Measured with the faithful detectors (Alg. 3's stop rule, DSVP's box edge check,
 # frontier-voxel bias, pruned graph and goal-to-goal cadence), the body-shaped
-# edge checks and planner.frontier_check_range, seed 1, 120 s; floors at 70%.
-set(SMOKE_MIN_corridor_ada 1769)  # measured: 2528 m^3
-set(SMOKE_MIN_corridor_dsvp 2415)  # measured: 3450 m^3
-set(SMOKE_MIN_forest_ada 6753)  # measured: 9647 m^3
-set(SMOKE_MIN_forest_dsvp 7408)  # measured: 10583 m^3
-set(SMOKE_MIN_garage_ada 4592)  # measured: 6560 m^3
-set(SMOKE_MIN_garage_dsvp 6787)  # measured: 9696 m^3
+# edge checks, planner.frontier_check_range and the safety layer reading the view's
+# cells at their centres (safety.view_cell_extent 0), seed 1, 120 s; floors at 70%.
+set(SMOKE_MIN_corridor_ada 1864)  # measured: 2663 m^3
+set(SMOKE_MIN_corridor_dsvp 2308)  # measured: 3296 m^3
+set(SMOKE_MIN_forest_ada 6999)  # measured: 9999 m^3
+set(SMOKE_MIN_forest_dsvp 7225)  # measured: 10322 m^3
+set(SMOKE_MIN_garage_ada 6096)  # measured: 8708 m^3
+set(SMOKE_MIN_garage_dsvp 6788)  # measured: 9696 m^3
 # The worlds of issue 13 (0.8-0.9 m doors, 19-20 deg slopes, 5 cm curbs). In the office
 # no edge passes the 0.8-0.9 m doors with terrain.body_margin 0.15 (README, known
-# limits): Ada ends 'complete' at 26 s, DSVP 'stuck' at 102 s, both in the start hall;
-# there 'stuck' is the honest end and is accepted.
+# limits): Ada ends 'complete' at 25.5 s (0 of 13 frontiers reachable), DSVP 'complete'
+# at 89 s (no frontier left), both without entering a room; 'stuck' is accepted there too.
 set(SMOKE_MIN_office_ada 98)  # measured: 140 m^3
-set(SMOKE_MIN_office_dsvp 324)  # measured: 463 m^3
+set(SMOKE_MIN_office_dsvp 435)  # measured: 621 m^3
 set(SMOKE_ALLOW_STUCK_office ON)
-set(SMOKE_MIN_decks_ada 1983)  # measured: 2834 m^3
-set(SMOKE_MIN_decks_dsvp 1950)  # measured: 2787 m^3
-set(SMOKE_MIN_hillside_ada 1084)  # measured: 1549 m^3
-set(SMOKE_MIN_hillside_dsvp 1051)  # measured: 1502 m^3
+set(SMOKE_MIN_decks_ada 1886)  # measured: 2695 m^3
+set(SMOKE_MIN_decks_dsvp 1951)  # measured: 2787 m^3
+set(SMOKE_MIN_hillside_ada 1037)  # measured: 1482 m^3
+set(SMOKE_MIN_hillside_dsvp 954)  # measured: 1363 m^3
 # The two ablations in one world.
-set(SMOKE_MIN_corridor_ada-window 1836)  # measured: 2624 m^3
-set(SMOKE_MIN_corridor_ada-sampling 2098)  # measured: 2997 m^3
+set(SMOKE_MIN_corridor_ada-window 1803)  # measured: 2576 m^3
+set(SMOKE_MIN_corridor_ada-sampling 1677)  # measured: 2396 m^3
 
 function(smoke_run world detector)
   set(name smoke.${world}.${detector})
