@@ -282,12 +282,13 @@ struct ExplorationPlanner::Impl {
     return astar(graph, st, goal);
   }
 
-  // A remembered frontier node is still one the robot can stand on (frontier_check).
-  bool frontierValid(int n, const EdgeCheck& check) {
+  // A remembered frontier node is still one the robot can stand on: the turning circle
+  // at it, or with `body` (frontier_check) the body along one of its roadmap edges.
+  bool frontierValid(int n, const EdgeCheck& check, bool body) {
     const Eigen::Vector3d& q = graph.position(n);
     ++stats.edge_checks;
-    if (pp.frontier_check != "body") return check(q, q);
     if (check(q, q)) return true;
+    if (!body) return false;
     for (const Arc& a : graph.arcs(n)) {
       const Eigen::Vector3d d = q - graph.position(a.to);
       const double len = d.head<2>().norm();
@@ -353,10 +354,11 @@ struct ExplorationPlanner::Impl {
     // frontier_check_range of the robot are judged (see PlannerParams).
     std::vector<int> invalid;
     const double check_r2 = pp.frontier_check_range > 0.0 ? pp.frontier_check_range * pp.frontier_check_range : kInf;
+    const bool body_check = pp.frontier_check == "body";
     for (int n : frontiers) {
       const Eigen::Vector3d& q = graph.position(n);
       if (!inRect(area, q) || (q - rp).head<2>().squaredNorm() > check_r2) continue;
-      if (!frontierValid(n, check)) invalid.push_back(n);
+      if (!frontierValid(n, check, body_check)) invalid.push_back(n);
     }
     for (int n : invalid) setGain(n, 0.0);
     if (!invalid.empty())
@@ -513,7 +515,6 @@ struct ExplorationPlanner::Impl {
         reason = "never moved from the start; no reachable frontier left: " + left;
       }
     } else if (time_s - idle_since >= (counts.left == 0 ? pp.complete_time : pp.stuck_time)) {
-      status = PlannerStatus::Complete;
       // Frontiers left but none reachable, and no edge out of the robot's own spot
       // passes the check (its tree is the root alone): the robot is boxed in, and what
       // it cannot reach says nothing about the world.
@@ -522,6 +523,7 @@ struct ExplorationPlanner::Impl {
         reason = "boxed in: no roadmap edge out of the robot's spot passes the view's check; " + left;
         return;
       }
+      status = PlannerStatus::Complete;
       if (!ever_reachable)
         reason = "nothing to explore from the start: no reachable frontier was ever found (" + left + ")";
       else if (counts.left == 0)

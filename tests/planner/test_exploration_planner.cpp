@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include <string>
 #include <cmath>
+#include <string>
 
 namespace explore {
 namespace {
