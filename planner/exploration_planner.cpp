@@ -375,6 +375,8 @@ struct ExplorationPlanner::Impl {
     // Up to three goals per cycle: one whose path turns out blocked is skipped
     // for stuck_time (else the detector re-adds the edge, the goal is chosen
     // again and the robot never moves), and the next best one is tried.
+    // An update without a tree is one between windows (a window's tree holds its root).
+    const bool choose = !window.nodes.empty() || pp.goal_between_windows;
     long remaining = 0;
     const auto countOpen = [&] {
       return static_cast<long>(std::count_if(frontiers.begin(), frontiers.end(), [&](int n) { return open(n); }));
@@ -410,7 +412,9 @@ struct ExplorationPlanner::Impl {
       int best = best_of(local);
       // Relocation: the whole roadmap. Skipped while a relocation goal is still open
       // and reachable: remembered frontiers only ever lose gain, new ones are local.
-      const bool keep_relocating = goal_open && reachable(goal_node);
+      // Between windows (no tree) nothing new is chosen unless goal_between_windows:
+      // the current goal is kept, and once it is gone the next window chooses.
+      const bool keep_relocating = (goal_open && reachable(goal_node)) || !choose;
       if (best < 0 && !keep_relocating && !st.empty() && !frontiers.empty()) {
         sp = dijkstra(graph, st);
         best = best_of(frontiers);

@@ -56,6 +56,15 @@ struct PlannerParams {
   // (the robot may turn in place there). "body": the body oriented along any of its roadmap
   // edges (the robot can drive onto it along that edge).
   std::string frontier_check = "turn";
+  // Between detector windows (an update without a tree; episode.window_cadence goal),
+  // whether a goal reached or abandoned there is followed at once by a new one chosen
+  // from the remembered frontiers. false (default): no; the next goal comes from the
+  // next window, as in DSVP's loop, where only a plan sends a goal
+  // (exploration_with_graph_planner.cpp). true: yes, as before, which went to a
+  // remembered frontier at once, its gain as old as the window that found it (forest,
+  // DSVP seed 4: the robot spent 1500 s between the nearby stale goals and the
+  // 5-voxel gains the next windows found beside them, coverage 0.79).
+  bool goal_between_windows = false;
 
   template <class V>
   void visit(V& v) {
@@ -80,6 +89,7 @@ struct PlannerParams {
     v("shortcut_max_skip", shortcut_max_skip);
     v("frontier_check_range", frontier_check_range);
     v("frontier_check", frontier_check);
+    v("goal_between_windows", goal_between_windows);
   }
 };
 

@@ -138,6 +138,41 @@ TEST(ExplorationPlanner, RelocatesToARememberedFrontierWhenNoneIsLocal) {
   EXPECT_EQ(p.status(), PlannerStatus::Complete);
 }
 
+TEST(ExplorationPlanner, BetweenWindowsAReachedGoalIsFollowedByNoneUnlessAsked) {
+  for (bool between : {false, true}) {
+    PlannerParams pp;
+    pp.goal_between_windows = between;
+    ExplorationPlanner p(pp, FollowerParams{});
+    WindowBuilder b;
+    const int root = b.add(0, 0, -1);
+    const int east = b.chain(root, 4, 0);
+    const int west = b.chain(root, -8, 0);
+    b.frontier(east, 50.0);
+    b.frontier(west, 20.0);
+    update(p, b.w, at(0, 0), 0.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+    // On the way (no window): the goal is kept either way.
+    update(p, WindowResult{}, at(2, 0), 1.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+    // Reached, still no window: a new goal only with goal_between_windows.
+    update(p, WindowResult{}, at(4, 0), 2.0);
+    EXPECT_EQ(p.hasGoal(), between) << between;
+    if (between) {
+      EXPECT_LT((p.goal() - node(-8, 0)).norm(), 1e-9);
+    }
+    EXPECT_EQ(p.status(), PlannerStatus::Exploring);
+    // The next window chooses (here the remembered west frontier: none is local).
+    WindowBuilder b2;
+    const int r2 = b2.add(4, 0, -1);
+    b2.chain(r2, 6, 0);
+    update(p, b2.w, at(4, 0), 3.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - node(-8, 0)).norm(), 1e-9);
+  }
+}
+
 TEST(ExplorationPlanner, CompleteWhenNoFrontierRemains) {
   ExplorationPlanner p = makePlanner();
   EXPECT_EQ(p.status(), PlannerStatus::Exploring);
