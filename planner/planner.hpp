@@ -58,13 +58,15 @@ struct PlannerParams {
   std::string frontier_check = "turn";
   // Between detector windows (an update without a tree; episode.window_cadence goal),
   // whether a goal reached or abandoned there is followed at once by a new one chosen
-  // from the remembered frontiers. false (default): no; the next goal comes from the
-  // next window, as in DSVP's loop, where only a plan sends a goal
-  // (exploration_with_graph_planner.cpp). true: yes, as before, which went to a
-  // remembered frontier at once, its gain as old as the window that found it (forest,
-  // DSVP seed 4: the robot spent 1500 s between the nearby stale goals and the
-  // 5-voxel gains the next windows found beside them, coverage 0.79).
-  bool goal_between_windows = false;
+  // from the remembered frontiers (true, default, as before), or waits for the next
+  // window (false), as in DSVP's loop, where only a plan sends a goal
+  // (exploration_with_graph_planner.cpp). With true the new goal's gain is as old as
+  // the window that found it. Measured (Table I bench, 10 seeds x 1800 s, README):
+  // false raised forest efficiency (DSVP 12.71 -> 13.04) and Ada's corridor coverage
+  // (0.85 -> 0.91), but 3 of 20 garage runs ended 'complete' at 126-498 s, stranded
+  // with hundreds of frontiers left (true: none of seeds 1-5 x both detectors at
+  // b944047), so it is not the default.
+  bool goal_between_windows = true;
 
   template <class V>
   void visit(V& v) {
