@@ -412,17 +412,18 @@ struct ExplorationPlanner::Impl {
       int best = best_of(local);
       // Relocation: the whole roadmap. Skipped while a relocation goal is still open
       // and reachable: remembered frontiers only ever lose gain, new ones are local.
+      const bool keep_relocating = goal_open && reachable(goal_node);
       // Between windows (no tree) nothing new is chosen unless goal_between_windows:
       // the current goal is kept, and once it is gone the next window chooses.
-      const bool keep_relocating = (goal_open && reachable(goal_node)) || !choose;
-      if (best < 0 && !keep_relocating && !st.empty() && !frontiers.empty()) {
+      const bool hold = keep_relocating || !choose;
+      if (best < 0 && !hold && !st.empty() && !frontiers.empty()) {
         sp = dijkstra(graph, st);
         best = best_of(frontiers);
       }
       remaining = countOpen();
       // Open frontiers but none reachable: the removed edges may have been refused
       // by a transient view (once per stuck_time); stuck handling covers real blocks.
-      if (best < 0 && !keep_relocating && remaining > 0 && !removed.empty() && time_s - last_restore >= pp.stuck_time) {
+      if (best < 0 && !hold && remaining > 0 && !removed.empty() && time_s - last_restore >= pp.stuck_time) {
         for (const auto& e : removed) stats.edges_restored += graph.addEdge(e.first, e.second);
         removed.clear();
         last_restore = time_s;
@@ -430,7 +431,7 @@ struct ExplorationPlanner::Impl {
         best = best_of(frontiers);
       }
       // Nothing open is left but frontiers beside abandoned goals: try those goals again.
-      if (best < 0 && !keep_relocating && remaining == 0 && !st.empty() && !blacklist.empty() &&
+      if (best < 0 && !hold && remaining == 0 && !st.empty() && !blacklist.empty() &&
           std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return !visited[static_cast<size_t>(n)]; }) &&
           liftBlacklist(time_s)) {
         sp = dijkstra(graph, st);
