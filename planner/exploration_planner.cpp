@@ -528,6 +528,18 @@ struct ExplorationPlanner::Impl {
         reason = "boxed in: no roadmap edge out of the robot's spot passes the view's check; " + left;
         return;
       }
+      // Frontiers left, none reachable, and the roadmap no longer leads back to where
+      // the run started (the edges around the robot were refused one by one as it tried
+      // its goals): the robot is stranded on a scrap of the roadmap, not done. Stuck once
+      // it has made no progress for no_progress_time (garage, DSVP seed 3: standing
+      // from 215 s with 1614 frontier nodes left, it ended complete at 234 s).
+      if (counts.left > 0 && !counts.start_reachable) {
+        if (no_progress) {
+          status = PlannerStatus::Stuck;
+          reason = "stranded: the roadmap from the robot no longer reaches the start; " + left;
+        }
+        return;
+      }
       status = PlannerStatus::Complete;
       if (!ever_reachable)
         reason = "nothing to explore from the start: no reachable frontier was ever found (" + left + ")";
@@ -544,6 +556,9 @@ struct ExplorationPlanner::Impl {
     counts = FrontierCounts{};
     const std::vector<PathStart> st = starts(rp, check, area, &counts.checked_start);
     const ShortestPaths sp = st.empty() ? ShortestPaths{} : dijkstra(graph, st);
+    const int home = graph.nearest(start_pos);
+    counts.start_reachable =
+        home >= 0 && static_cast<size_t>(home) < sp.dist.size() && sp.dist[static_cast<size_t>(home)] < kInf;
     for (int n : frontiers) {
       if (visited[static_cast<size_t>(n)]) continue;
       ++counts.left;

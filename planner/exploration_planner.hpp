@@ -26,6 +26,7 @@ struct FrontierCounts {
   long reachable = 0;    // of these, reachable on the roadmap from the robot
   long abandoned = 0;    // of these, near an abandoned (blacklisted) goal
   bool checked_start = false;  // the check accepted an edge from the robot to a start node
+  bool start_reachable = true; // the roadmap node nearest the run's start is reachable from the robot
 };
 
 // What the latest update() did (for logs and tests).

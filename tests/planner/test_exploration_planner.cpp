@@ -484,6 +484,42 @@ TEST(ExplorationPlanner, UnreachableFrontiersLeftAfterMovingEndComplete) {
       << p.statusReason();
 }
 
+TEST(ExplorationPlanner, StrandedOffTheRoadmapWithFrontiersLeftIsStuckNotComplete) {
+  // It drove 4 m east to a frontier; two are left west of its start. There the view
+  // refuses everything west of x = 3.5 (its tree reaches only 1 m east): each path
+  // west loses its first edge, and with it the roadmap back to the start. What the robot
+  // cannot reach now says nothing about the world (the garage run this comes from stood
+  // still with 1614 frontier nodes left): not complete, but stuck once
+  // no_progress_time has passed.
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  b.frontier(b.chain(root, 4, 0), 50.0);
+  const int west = b.chain(root, -3, 0);
+  b.frontier(west, 20.0);
+  b.frontier(b.chain(west, -5, 0), 20.0);
+  ExplorationPlanner p = makePlanner();
+  update(p, b.w, at(0, 0), 0.0);
+  ASSERT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+  const EdgeCheck east_only = [](const Eigen::Vector3d& a, const Eigen::Vector3d& q) {
+    return (a - q).norm() < 1e-9 || (a.x() > 3.5 && q.x() > 3.5);
+  };
+  WindowBuilder c;
+  c.chain(c.add(4, 0, -1), 5, 0);
+  const double limit = PlannerParams{}.no_progress_time;
+  for (double t = 10.0; t < 10.0 + limit; t += 0.5) {
+    update(p, c.w, at(4, 0), t, east_only);
+    ASSERT_EQ(p.status(), PlannerStatus::Exploring) << "t = " << t << ": " << p.statusReason();
+  }
+  const FrontierCounts& k = p.frontierCounts();
+  EXPECT_EQ(k.left, 2);
+  EXPECT_EQ(k.reachable, 0);
+  EXPECT_FALSE(k.start_reachable);
+  EXPECT_TRUE(k.checked_start);  // not boxed in: it may drive east
+  update(p, c.w, at(4, 0), 10.0 + limit, east_only);
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck);
+  EXPECT_NE(p.statusReason().find("stranded"), std::string::npos) << p.statusReason();
+}
+
 TEST(ExplorationPlanner, FrontiersBeyondTheCheckRangeAreNotDroppedByTheView) {
   // Frontiers at 5 m and 20 m east; the view refuses both spots (its turning-circle
   // check). Within frontier_check_range (15 m) the near one is dropped; the far one is
