@@ -10,6 +10,11 @@ namespace explore {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEscapeHold = 0.5;  // s an escape motion is kept up once it starts
+// m: a motion whose closest gap equals the gap now (to rounding; alongside a face) does
+// not come closer. Without it, a body overlapping a cell beside it by 5 mm could
+// not drive along it (the roll-out read the same gap, 1 ulp less) and stood until the
+// run ended stuck (corridor, Ada seed 1, 543 s).
+constexpr double kSame = 1e-9;
 }  // namespace
 
 SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body)
@@ -119,9 +124,10 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       // added up: a recovery reverse at 5 deg to a wall crept into it in a corridor run.)
       const double need =
           std::min(p_.clearance, std::max(now - p_.tolerance, std::min(now, p_.escape_min)));
-      // At most seven options, tried in order (fixed storage: this runs every physics step).
-      std::array<VelocityCommand, 7> options;
-      std::array<double, 7> margin{};
+      // At most seven options, tried in order, and two creeps (fixed storage: this runs
+      // every physics step).
+      std::array<VelocityCommand, 9> options;
+      std::array<double, 9> margin{};
       std::size_t n = 0;
       options[n++] = desired;
       if (std::abs(desired.forward) > 1e-6) {
@@ -142,7 +148,7 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       forced_stop = true;
       for (std::size_t i = 0; i < n; ++i) {
         margin[i] = rollout(p, robot.yaw, options[i], std::min(need, p_.escape_min));
-        if (margin[i] >= need) {
+        if (margin[i] >= need - kSame) {
           out = options[i];
           forced_stop = false;
           break;
@@ -152,11 +158,24 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       // the clearance, or the view changed under the robot): the motion that keeps the
       // most clearance goes for a moment, if it stays escape_min clear of everything.
       if (forced_stop && (stopped_for_ >= p_.escape_s || escape_left_ > 0.0)) {
-        const auto best = static_cast<std::size_t>(std::max_element(margin.begin(), margin.begin() + n) - margin.begin());
+        auto best = static_cast<std::size_t>(std::max_element(margin.begin(), margin.begin() + n) - margin.begin());
+        bool creep = false;
+        if (margin[best] < p_.escape_min && p_.creep_speed > 0.0) {
+          // None keeps the floor: creep straight, the way that keeps more.
+          std::size_t k = n;
+          for (const double v : {-p_.creep_speed, p_.creep_speed}) {
+            options[k] = {v, 0.0};
+            margin[k] = rollout(p, robot.yaw, options[k], p_.escape_min);
+            ++k;
+          }
+          const std::size_t c = margin[n + 1] > margin[n] ? n + 1 : n;
+          if (margin[c] >= p_.escape_min) best = c, creep = true;
+        }
         if (margin[best] >= p_.escape_min) {
           if (escape_left_ <= 0.0) {
             escape_left_ = kEscapeHold;
             ++stats_.escapes;
+            stats_.creeps += creep;
           }
           out = options[best];
           forced_stop = false;

@@ -32,6 +32,13 @@ struct SafetyParams {
   double tolerance = 0.01; // m; closer than the clearance, a command that comes no closer than this goes (down to escape_min)
   double escape_s = 2.0;      // s held at a stop with a motion wanted: then the least bad motion goes
   double escape_min = 0.02;   // m; ... but only when it keeps at least this gap
+  // m/s; when no offered motion keeps escape_min either, a slow straight creep forward
+  // or back (the one keeping more) goes instead if it does; 0: none. Our choice: in
+  // 0.5 s it moves at most 0.05 m. Why: the offered motions are all the follower's
+  // wish scaled down, so pressed 0.029 m against a wall behind it, every one of them
+  // (reverse 0.0199 m, turns 0.010 / 0.0195 m) ended below escape_min and the robot
+  // stood until the run ended `stuck` (corridor, DSVP seed 1, at 807 s).
+  double creep_speed = 0.1;
   // Share of an obstacle column of the 2.5D view (of its half cell) that counts as
   // obstacle; fine grid cells always count whole. Our choice: 0, its centre, as the
   // planner's body check reads a cell (an occupied voxel holds its surface anywhere
@@ -50,6 +57,7 @@ struct SafetyParams {
     v("tolerance", tolerance);
     v("escape_s", escape_s);
     v("escape_min", escape_min);
+    v("creep_speed", creep_speed);
     v("view_cell_extent", view_cell_extent);
   }
 };
@@ -67,6 +75,7 @@ struct SafetyStats {
   long vetoed = 0;    // commands replaced by a safer one
   long stops = 0;     // commands replaced by a stop (nothing else was safe)
   long escapes = 0;   // least-bad motions after escape_s at a stop
+  long creeps = 0;    // of these, creeps (creep_speed) where no offered motion kept escape_min
 };
 
 class SafetyFilter {

@@ -377,6 +377,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("planner.complete_time", c.planner.complete_time);
   nonneg("planner.frontier_check_range", c.planner.frontier_check_range);
   unit("safety.view_cell_extent", c.safety.view_cell_extent);
+  nonneg("safety.creep_speed", c.safety.creep_speed);
   if (!(c.planner.switch_ratio >= 1.0)) {
     std::ostringstream s;
     s << origin << ": key 'planner.switch_ratio': must be >= 1, got " << c.planner.switch_ratio;

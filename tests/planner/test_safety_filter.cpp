@@ -208,6 +208,77 @@ TEST(SafetyFilter, CloserThanTheClearanceItCreepsOnAfterEscapeTime) {
   EXPECT_LT(closest, 0.09);
 }
 
+// Overlapping a pole beside it by 5 mm (the view changed under it), at a slant to the
+// grid: driving straight on either way keeps the same gap, so it goes; turning on the
+// spot swings the side deeper into it: refused. (The roll-out read the same gap 1 ulp
+// closer, the straight drive was refused, and a corridor run stood until it ended
+// stuck.)
+TEST(SafetyFilter, OverlappingAPoleBesideItItMayDriveAlongIt) {
+  const LocalView view;
+  ObstacleGrid grid(grid01(), bounds());
+  pole(grid, 0.05, 0.05);  // the cell [0, 0.1] x [0, 0.1]
+  int refused_exactly = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double yaw = 0.3 + 0.15 * k;
+    const Eigen::Vector2d left(-std::sin(yaw), std::cos(yaw));
+    const Eigen::Vector2d c = Eigen::Vector2d(0.05, 0.05) - (0.3 + 0.05 - 0.005) * left;
+    const Pose p = at(c.x(), c.y(), yaw);
+    for (const double v : {0.5, -0.3}) {
+      SafetyFilter f;
+      ASSERT_NEAR(f.clearanceAt(view, &grid, p, 2.0), -0.005, 1e-9);
+      const VelocityCommand out = f.filter(view, &grid, p, {v, 0.0}, 0.005);
+      refused_exactly += out.forward != v;
+      EXPECT_EQ(out.forward, v) << "yaw " << yaw << " v " << v;
+      EXPECT_EQ(out.yaw_rate, 0.0);
+    }
+    SafetyFilter f;
+    EXPECT_EQ(f.filter(view, &grid, p, {0.0, 1.0}, 0.005).yaw_rate, 0.0) << "yaw " << yaw;
+  }
+  EXPECT_EQ(refused_exactly, 0);
+}
+
+// Pressed 0.025 m against a wall behind it and asked to turn in place: either turn
+// swings a rear corner into the wall, below escape_min, so it holds; after escape_s the
+// creep forward goes (creep_speed), again after each escape_s held, until the turn goes.
+// With creep_speed 0 it holds for good (a corridor run stood so from 730 s until it
+// ended stuck).
+TEST(SafetyFilter, WhereNoOfferedMotionKeepsEscapeMinItCreepsAway) {
+  const LocalView view;
+  ObstacleGrid grid(grid01(), bounds());
+  wallX(grid, -0.45, -2, 2);  // cells x -0.5..-0.4
+  for (const double creep : {0.1, 0.0}) {
+    SafetyParams sp;
+    sp.creep_speed = creep;
+    SafetyFilter f(sp);
+    Unicycle u;
+    u.pose = at(-0.4 + 0.3 + 0.025, 0.0, 0.0);
+    ASSERT_NEAR(f.clearanceAt(view, &grid, u.pose, 2.0), 0.025, 1e-9);
+    const double dt = 0.005;
+    int moved_at = -1, turned_at = -1;
+    double closest = 1e9;
+    for (int i = 0; i < 4000; ++i) {  // 20 s of "turn left on the spot"
+      const VelocityCommand c = f.filter(view, &grid, u.pose, {0.0, 1.0}, dt);
+      if (moved_at < 0 && (c.forward != 0.0 || c.yaw_rate != 0.0)) {
+        moved_at = i;
+        EXPECT_EQ(c.forward, creep);
+        EXPECT_EQ(c.yaw_rate, 0.0);
+      }
+      if (turned_at < 0 && c.yaw_rate != 0.0) turned_at = i;
+      u.step(c, dt);
+      closest = std::min(closest, f.clearanceAt(view, &grid, u.pose, 2.0));
+    }
+    EXPECT_GE(closest, 0.025 - 1e-9) << creep;  // never closer than it was
+    if (creep > 0.0) {
+      EXPECT_NEAR(moved_at * dt, sp.escape_s, 0.02);
+      EXPECT_GE(f.stats().creeps, 1);
+      EXPECT_GT(turned_at, moved_at);  // the turn went once it had crept off the wall
+    } else {
+      EXPECT_EQ(moved_at, -1);
+      EXPECT_EQ(f.stats().creeps, 0);
+    }
+  }
+}
+
 TEST(SafetyFilter, BoxedInItStaysStopped) {
   const LocalView view;
   ObstacleGrid grid(grid01(), bounds());
