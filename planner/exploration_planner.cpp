@@ -21,6 +21,7 @@ bool inRect(const Rect& r, const Eigen::Vector3d& p) { return r.contains(p.head<
 struct ExplorationPlanner::Impl {
   PlannerParams pp;
   FollowerParams fp;
+  ExplorationPlanner::GainFn fresh_gain;  // planner.relocation_gain "fresh"; set per update
   Roadmap graph;
   PathFollower follower;
 
@@ -300,6 +301,35 @@ struct ExplorationPlanner::Impl {
     return false;
   }
 
+  // Relocation by fresh gains (planner.relocation_gain "fresh"): the open, reachable
+  // frontiers in order of stored utility (ties: lower index); each one's gain is
+  // recomputed and stored, until the next stored utility cannot beat the best fresh
+  // one, or fresh_gain_max were recomputed. -1 when none keeps a gain.
+  int bestFresh(const ShortestPaths& sp, double time_s) {
+    std::vector<std::pair<double, int>> cand;  // (-stored utility, node)
+    for (int n : frontiers) {
+      if (!open(n) || skipped(n, time_s)) continue;
+      const size_t i = static_cast<size_t>(n);
+      if (i >= sp.dist.size() || !(sp.dist[i] < kInf)) continue;
+      cand.emplace_back(-gain[i] * std::exp(-pp.path_cost_weight * sp.dist[i]), n);
+    }
+    std::sort(cand.begin(), cand.end());
+    int best = -1;
+    double best_u = 0.0;
+    long done = 0;
+    for (const auto& [neg_u, n] : cand) {
+      if (done >= pp.fresh_gain_max || (best >= 0 && -neg_u <= best_u)) break;
+      const size_t i = static_cast<size_t>(n);
+      const double g = fresh_gain(graph.position(n));
+      ++done;
+      setGain(n, g);
+      const double u = g * std::exp(-pp.path_cost_weight * sp.dist[i]);
+      if (g > 0.0 && u > best_u) best_u = u, best = n;
+    }
+    stats.fresh_gains += done;
+    return best;
+  }
+
   void update(const WindowResult& window, const EdgeCheck& check, const Rect& area, double sensor_h,
               const Pose& robot, double time_s) {
     sensor_height = sensor_h;
@@ -409,6 +439,9 @@ struct ExplorationPlanner::Impl {
         }
         return best;
       };
+      const auto relocate = [&] {
+        return fresh_gain && pp.relocation_gain == "fresh" ? bestFresh(sp, time_s) : best_of(frontiers);
+      };
       int best = best_of(local);
       // Relocation: the whole roadmap. Skipped while a relocation goal is still open
       // and reachable: remembered frontiers only ever lose gain, new ones are local.
@@ -418,7 +451,7 @@ struct ExplorationPlanner::Impl {
       const bool hold = keep_relocating || !choose;
       if (best < 0 && !hold && !st.empty() && !frontiers.empty()) {
         sp = dijkstra(graph, st);
-        best = best_of(frontiers);
+        best = relocate();
       }
       remaining = countOpen();
       // Open frontiers but none reachable: the removed edges may have been refused
@@ -428,14 +461,14 @@ struct ExplorationPlanner::Impl {
         removed.clear();
         last_restore = time_s;
         sp = dijkstra(graph, st);
-        best = best_of(frontiers);
+        best = relocate();
       }
       // Nothing open is left but frontiers beside abandoned goals: try those goals again.
       if (best < 0 && !hold && remaining == 0 && !st.empty() && !blacklist.empty() &&
           std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return !visited[static_cast<size_t>(n)]; }) &&
           liftBlacklist(time_s)) {
         sp = dijkstra(graph, st);
-        best = best_of(frontiers);
+        best = relocate();
         remaining = countOpen();
         ++stats.blacklist_lifts;
       }
@@ -685,6 +718,8 @@ void ExplorationPlanner::update(const WindowResult& window, const EdgeCheck& che
                                 double sensor_height, const Pose& robot, double time_s) {
   impl_->update(window, check, checkable, sensor_height, robot, time_s);
 }
+
+void ExplorationPlanner::setFreshGain(GainFn fn) { impl_->fresh_gain = std::move(fn); }
 
 VelocityCommand ExplorationPlanner::command(const Pose& robot, double time_s, double /*dt*/) {
   return impl_->command(robot, time_s);

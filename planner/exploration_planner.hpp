@@ -41,6 +41,7 @@ struct PlannerStats {
   long frontiers_remembered = 0;   // open frontiers anywhere on the roadmap
   long goal_changes = 0;           // 1 when a new goal was chosen
   long blacklist_lifts = 0;        // 1 when abandoned goals were made selectable again
+  long fresh_gains = 0;            // gains recomputed for relocation (relocation_gain "fresh")
   bool relocating = false;         // the goal was chosen among remembered frontiers
   double path_length = 0.0;        // m, roadmap path to the goal (incl. the robot's start edge)
 };
@@ -60,6 +61,10 @@ class ExplorationPlanner {
   // above the robot's ground contact. (Tests and benchmarks use this one.)
   void update(const WindowResult& window, const EdgeCheck& check, const Rect& checkable, double sensor_height,
               const Pose& robot, double time_s);
+  // The gain of a point on the current map, for planner.relocation_gain "fresh"; used
+  // only inside update(), so it may refer to the map of that cycle. Empty: none.
+  using GainFn = std::function<double(const Eigen::Vector3d&)>;
+  void setFreshGain(GainFn fn);
   // Velocity command for the current pose; called every physics step (dt seconds).
   VelocityCommand command(const Pose& robot, double time_s, double dt);
 

@@ -67,6 +67,19 @@ struct PlannerParams {
   // with hundreds of frontiers left (true: none of seeds 1-5 x both detectors at
   // b944047), so it is not the default.
   bool goal_between_windows = true;
+  // The gain a relocation goal is chosen by. "stored": the one its latest window gave it
+  // (as old as that window). "fresh": recomputed on the current map (the shared gain,
+  // clipped to the exploration bounds, not to any window) for the candidates in order
+  // of stored utility, until the next one's stored utility is below the best fresh one
+  // found (gains only fall as the map fills in, except where the window had clipped
+  // them), at most fresh_gain_max per cycle; a recomputed gain is stored. DSVP relocates
+  // toward the frontier voxels its frontier module holds now (drrtp.cpp, global plan),
+  // not by remembered gains. Measured (README): fresh left forest DSVP's efficiency as it
+  // was (12.63 vs 12.71 over 10 seeds), raised DSVP's corridor coverage (0.91 -> 0.94 over
+  // 5 seeds) and lowered Ada's (0.89 -> 0.86, four runs ending complete early), so
+  // stored stays the default.
+  std::string relocation_gain = "stored";
+  int fresh_gain_max = 32;
 
   template <class V>
   void visit(V& v) {
@@ -92,6 +105,8 @@ struct PlannerParams {
     v("frontier_check_range", frontier_check_range);
     v("frontier_check", frontier_check);
     v("goal_between_windows", goal_between_windows);
+    v("relocation_gain", relocation_gain);
+    v("fresh_gain_max", fresh_gain_max);
   }
 };
 

@@ -351,6 +351,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   oneOf("gain.fov_rule", c.gain.fov_rule, {"code", "symmetric", "off"});
   oneOf("episode.window_cadence", c.episode.window_cadence, {"goal", "period"});
   oneOf("planner.frontier_check", c.planner.frontier_check, {"turn", "body"});
+  oneOf("planner.relocation_gain", c.planner.relocation_gain, {"stored", "fresh"});
   positive("rrt.loop_count_factor", c.rrt.loop_count_factor);
   nonneg("rrt.edge_box_x", c.rrt.edge_box_x);
   nonneg("rrt.edge_box_y", c.rrt.edge_box_y);
@@ -384,6 +385,7 @@ void validateConfig(const Config& c, const std::string& origin) {
     throw ConfigError(s.str());
   }
   positive("planner.max_connections", c.planner.max_connections);
+  positive("planner.fresh_gain_max", c.planner.fresh_gain_max);
   positive("follower.max_yaw_rate_deg", c.follower.max_yaw_rate_deg);
   ordered("follower.slow_heading_deg", c.follower.slow_heading_deg, "follower.turn_in_place_deg",
           c.follower.turn_in_place_deg);

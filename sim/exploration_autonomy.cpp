@@ -2,6 +2,7 @@
 // exploration planner, on a local 2.5D view rebuilt each planning cycle.
 #include "detector/ada_detector.hpp"
 #include "detector/dsvp_detector.hpp"
+#include "detector/gain.hpp"
 #include "detector/local_view.hpp"
 #include "planner/exploration_planner.hpp"
 #include "planner/obstacle_grid.hpp"
@@ -36,7 +37,14 @@ class ExplorationAutonomy : public Autonomy {
         // The view covers every window either detector can choose: Ada's window is
         // the rectangle of the scan points within the mapping range, DSVP's is
         // +-half_extent; plus the terrain margin for edges leaving the window.
-        half_(std::max(c.rrt.mapping_range, c.dsvp.half_extent) + c.terrain.window_margin) {
+        half_(std::max(c.rrt.mapping_range, c.dsvp.half_extent) + c.terrain.window_margin),
+        fresh_(c.planner.relocation_gain == "fresh"),
+        fresh_gain_(c.gain) {
+    // Fresh relocation gains count the voxels inside the exploration bounds (no window).
+    GainWindow w;
+    w.lo.head<2>() = bounds.min;
+    w.hi.head<2>() = bounds.max;
+    fresh_gain_.setWindow(w);
     // Edges are checked against the raw hits too (walls to 0.1 m, not the map's 0.3 m voxels).
     view_.setFineObstacles([this](const Eigen::Vector2d& q, const Eigen::Vector2d& u, double hl, double hw) {
       return grid_.anyInRect(q, u, hl, hw);
@@ -56,6 +64,13 @@ class ExplorationAutonomy : public Autonomy {
     // layer checks every command against it.
     view_.build(in.map, area, in.robot.position.z(), Eigen::Vector2d(in.robot.position.head<2>()));
     rec.view_ms = msSince(t0);
+    // Only within this call: the map is this cycle's.
+    struct FreshGainScope {
+      ExplorationPlanner& p;
+      ~FreshGainScope() { p.setFreshGain(nullptr); }
+    } scope{planner_};
+    if (fresh_)
+      planner_.setFreshGain([this, &in](const Eigen::Vector3d& q) { return fresh_gain_.gain(in.map, q); });
     if (!windowDue(in.time_s)) {
       // Between windows the graph planner keeps driving to its goal on the roadmap as
       // the view changes (DSVP's graph planner replans its path continuously): the same
@@ -136,6 +151,8 @@ class ExplorationAutonomy : public Autonomy {
   ObstacleGrid grid_;
   SafetyFilter safety_;
   double half_;
+  bool fresh_;                  // planner.relocation_gain "fresh"
+  GainEvaluator fresh_gain_;    // its gains, on the octree (no per-window cache)
   WindowResult window_;
   bool has_window_ = false;
   double command_s_ = 0;

@@ -138,6 +138,52 @@ TEST(ExplorationPlanner, RelocatesToARememberedFrontierWhenNoneIsLocal) {
   EXPECT_EQ(p.status(), PlannerStatus::Complete);
 }
 
+TEST(ExplorationPlanner, FreshRelocationGainsAreRecomputedBestFirst) {
+  // Remembered frontiers west of the robot after it went east: A at -2 m (stored gain 50),
+  // B at -8 m (30), C at -12 m (1). The map has since filled in at A (fresh gain 0);
+  // B's is still 30. Stored: A is chosen. Fresh: A then B are recomputed and B is
+  // chosen; C's stored utility cannot beat B's fresh one, so C is never recomputed.
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  const int east = b.chain(root, 4, 0);
+  const int a = b.chain(root, -2, 0);
+  const int bb = b.chain(a, -8, 0);
+  const int c = b.chain(bb, -12, 0);
+  b.frontier(east, 500.0);
+  b.frontier(a, 50.0);
+  b.frontier(bb, 30.0);
+  b.frontier(c, 1.0);
+  WindowBuilder there;
+  there.chain(there.add(4, 0, -1), 6, 0);
+  for (const std::string mode : {"stored", "fresh"}) {
+    PlannerParams pp;
+    pp.relocation_gain = mode;
+    ExplorationPlanner p(pp, FollowerParams{});
+    std::vector<double> asked;
+    p.setFreshGain([&asked](const Eigen::Vector3d& q) {
+      asked.push_back(q.x());
+      return q.x() > -3 ? 0.0 : 30.0;
+    });
+    update(p, b.w, at(0, 0), 0.0);
+    ASSERT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+    EXPECT_TRUE(asked.empty());  // not for local frontiers
+    update(p, there.w, at(4, 0), 10.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_TRUE(p.stats().relocating);
+    if (mode == "stored") {
+      EXPECT_LT((p.goal() - node(-2, 0)).norm(), 1e-9);
+      EXPECT_TRUE(asked.empty());
+    } else {
+      EXPECT_LT((p.goal() - node(-8, 0)).norm(), 1e-9);
+      ASSERT_EQ(asked.size(), 2u);
+      EXPECT_DOUBLE_EQ(asked[0], -2.0);
+      EXPECT_DOUBLE_EQ(asked[1], -8.0);
+      EXPECT_EQ(p.stats().fresh_gains, 2);
+      EXPECT_EQ(p.rememberedGain(a), 0.0);  // stored: A is no frontier any more
+    }
+  }
+}
+
 TEST(ExplorationPlanner, BetweenWindowsAReachedGoalIsFollowedByNoneUnlessAsked) {
   for (bool between : {false, true}) {
     PlannerParams pp;
