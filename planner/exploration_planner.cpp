@@ -301,35 +301,6 @@ struct ExplorationPlanner::Impl {
     return false;
   }
 
-  // Relocation by fresh gains (planner.relocation_gain "fresh"): the open, reachable
-  // frontiers in order of stored utility (ties: lower index); each one's gain is
-  // recomputed and stored, until the next stored utility cannot beat the best fresh
-  // one, or fresh_gain_max were recomputed. -1 when none keeps a gain.
-  int bestFresh(const ShortestPaths& sp, double time_s) {
-    std::vector<std::pair<double, int>> cand;  // (-stored utility, node)
-    for (int n : frontiers) {
-      if (!open(n) || skipped(n, time_s)) continue;
-      const size_t i = static_cast<size_t>(n);
-      if (i >= sp.dist.size() || !(sp.dist[i] < kInf)) continue;
-      cand.emplace_back(-gain[i] * std::exp(-pp.path_cost_weight * sp.dist[i]), n);
-    }
-    std::sort(cand.begin(), cand.end());
-    int best = -1;
-    double best_u = 0.0;
-    long done = 0;
-    for (const auto& [neg_u, n] : cand) {
-      if (done >= pp.fresh_gain_max || (best >= 0 && -neg_u <= best_u)) break;
-      const size_t i = static_cast<size_t>(n);
-      const double g = fresh_gain(graph.position(n));
-      ++done;
-      setGain(n, g);
-      const double u = g * std::exp(-pp.path_cost_weight * sp.dist[i]);
-      if (g > 0.0 && u > best_u) best_u = u, best = n;
-    }
-    stats.fresh_gains += done;
-    return best;
-  }
-
   void update(const WindowResult& window, const EdgeCheck& check, const Rect& area, double sensor_h,
               const Pose& robot, double time_s) {
     sensor_height = sensor_h;
@@ -439,8 +410,29 @@ struct ExplorationPlanner::Impl {
         }
         return best;
       };
+      // Relocation by fresh gains (planner.relocation_gain "fresh"): the candidates of
+      // best_of in order of stored utility (ties: lower index); each one's gain is
+      // recomputed and stored, until the next stored utility cannot beat the best fresh
+      // one, or fresh_gain_max were recomputed. -1 when none keeps a gain.
+      auto best_fresh = [&] {
+        std::vector<std::pair<double, int>> cand;  // (-stored utility, node)
+        for (int n : frontiers)
+          if (open(n) && !skipped(n, time_s) && reachable(n)) cand.emplace_back(-utility(n), n);
+        std::sort(cand.begin(), cand.end());
+        int best = -1;
+        double best_u = 0.0;
+        long done = 0;
+        for (const auto& [neg_u, n] : cand) {
+          if (done >= pp.fresh_gain_max || (best >= 0 && -neg_u <= best_u)) break;
+          setGain(n, fresh_gain(graph.position(n)));
+          ++done;
+          if (gain[static_cast<size_t>(n)] > 0.0 && utility(n) > best_u) best_u = utility(n), best = n;
+        }
+        stats.fresh_gains += done;
+        return best;
+      };
       const auto relocate = [&] {
-        return fresh_gain && pp.relocation_gain == "fresh" ? bestFresh(sp, time_s) : best_of(frontiers);
+        return fresh_gain && pp.relocation_gain == "fresh" ? best_fresh() : best_of(frontiers);
       };
       int best = best_of(local);
       // Relocation: the whole roadmap. Skipped while a relocation goal is still open
