@@ -212,7 +212,9 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
           const int x = ix + dx, y = iy + dy;
           if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
           const SurfaceCell& o = cells_[std::size_t(y) * nx_ + x];
-          if (o.known && std::abs(o.z - c.z) > step) step_ok = false;
+          if (!o.known || std::abs(o.z - c.z) <= step) continue;
+          if (!P.tall_neighbour_is_step && o.z - c.z > P.vehicle_height) continue;
+          step_ok = false;
         }
       const int x0 = std::max(ix - r, 0), x1 = std::min(ix + r + 1, nx_);
       const int y0 = std::max(iy - r, 0), y1 = std::min(iy + r + 1, ny_);

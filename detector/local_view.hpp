@@ -30,6 +30,12 @@ struct TerrainParams {
                                     // staircase: at 22 no tree grew up the hillside's 20 deg slope in
                                     // 120 s (ada, dsvp), at 25 DSVP's did (measured here)
   double max_step = 0.25;           // m; largest surface height jump between neighbours
+  bool tall_neighbour_is_step = true;  // a neighbour whose surface is more than vehicle_height above
+                                    // a cell is a step that makes the cell untraversable (as before);
+                                    // false: it is an obstacle (a jamb or shelf whose top reads as a
+                                    // surface), kept off by the body check, not a step for the floor
+                                    // beside it. (Corridor, Ada, seed 6: the floor cells of a 2 m door
+                                    // beside a jamb read 1.80 m refused the body there; logged.)
   double search_up = 1.5;           // m above the reference level to look for a surface
   double search_down = 2.0;         // m below the reference level to look for a surface
   double window_margin = 5.0;       // m beyond the detector window that the view covers
@@ -47,6 +53,7 @@ struct TerrainParams {
     v("vehicle_height", vehicle_height);
     v("max_slope_deg", max_slope_deg);
     v("max_step", max_step);
+    v("tall_neighbour_is_step", tall_neighbour_is_step);
     v("search_up", search_up);
     v("search_down", search_down);
     v("window_margin", window_margin);

@@ -160,6 +160,34 @@ TEST(LocalView, TheBodyPassesAnEightyCentimetreGapNotASeventyCentimetreOne) {
   }
 }
 
+TEST(LocalView, ATallColumnIsAnObstacleNotAStepWhenAsked) {
+  // Floor at z 0 (0.1 m voxels) with a column of top h at x [2, 2.2), y [0.5, 0.7): its
+  // top reads as a surface. The body (0.75 m wide with margins) along y = 0.1 covers the
+  // cell row beside the column (centres y 0.45), along y = 0.2 the column itself.
+  for (const double h : {1.4, 0.7}) {  // taller than vehicle_height (1 m), a table's height
+    for (const bool tall_is_step : {true, false}) {
+      OccupancyMap m(params(0.1));
+      fill(m, {-1, -2, -0.5}, {6, 3, 0}, true);
+      fill(m, {-1, -2, 0}, {6, 3, 2.4}, false);
+      fill(m, {2, 0.5, 0}, {2.2, 0.7, h}, true);
+      TerrainParams tp;
+      tp.tall_neighbour_is_step = tall_is_step;
+      LocalView v(tp);
+      v.build(m, rect(-0.5, -1.5, 5.5, 2.5), 0.0);
+      const SurfaceCell* beside = v.cell(2.05, 0.45);
+      const SurfaceCell* top = v.cell(2.05, 0.55);
+      ASSERT_TRUE(beside && top);
+      ASSERT_TRUE(top->known);
+      EXPECT_NEAR(top->z, h, 1e-6);
+      EXPECT_FALSE(top->traversable) << h;  // its own neighbours are floor far below
+      const bool passes = !tall_is_step && h > tp.vehicle_height;
+      EXPECT_EQ(beside->traversable, passes) << h << " " << tall_is_step;
+      EXPECT_EQ(v.edgeTraversable({0.5, 0.1, 0.75}, {4.0, 0.1, 0.75}), passes) << h << " " << tall_is_step;
+      EXPECT_FALSE(v.edgeTraversable({0.5, 0.2, 0.75}, {4.0, 0.2, 0.75})) << h << " " << tall_is_step;
+    }
+  }
+}
+
 TEST(LocalView, CorridorCornerWithTheBodyTurning) {
   // An L-shaped corridor of width w at 0.1 m voxels: east along y in [0, w], then
   // north along x in [4, 4 + w]; walls elsewhere up to 2.4 m.
