@@ -646,6 +646,9 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
   TriangleMesh base;  // the items that ground_relative items stand on
   std::unique_ptr<geom::VerticalIndex> base_index;
   std::size_t base_indexed = 0;
+  // The world's box so far, kept per item (a walk over the whole mesh per item made the
+  // forest's 900 items quadratic: 9% of a 60 s run).
+  Eigen::AlignedBox3d world_box = w.mesh.bounds();
   for (std::size_t i = 0; i < items.size(); ++i) {
     const YAML::Node it = items[i];
     r.enterItem(static_cast<int>(i), "?");
@@ -706,14 +709,15 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
     if (double(w.mesh.triangles.size()) + double(m.triangles.size()) > double(L.max_total_triangles))
       r.fail("", "the world would have more than " + std::to_string(L.max_total_triangles) +
                      " triangles ('limits.max_total_triangles')");
+    info.bounds = m.bounds();
     {
-      Eigen::AlignedBox3d all = w.mesh.bounds();
-      all.extend(m.bounds());
+      Eigen::AlignedBox3d all = world_box;
+      all.extend(info.bounds);
       checkPlacement(r, L, all, "position", "the world's geometry with this item");
     }
+    world_box.extend(info.bounds);
     info.first_triangle = w.mesh.triangles.size();
     info.triangle_count = m.triangles.size();
-    info.bounds = m.bounds();
     if (!relative) base.append(m);
     w.mesh.append(m);
     w.items.push_back(info);
