@@ -181,7 +181,8 @@ class Episode {
         lidar_(scene_, config.lidar, deriveSeed(options.seed, kLidarSeedStream)),
         vehicle_(world.mesh, world.start, config.vehicle),
         map_(config.map),
-        scoring_(world, config) {
+        scoring_(world, config),
+        mapper_(runThreads(options.threads) > 1) {
     sum_.world = world.name;
     sum_.detector = options.detector;
     sum_.seed = options.seed;
@@ -207,6 +208,8 @@ class Episode {
     checkpoint_every_ = std::max(1L, std::lround(kCheckpointEvery_s * hz));
     // The map's split ray traversal (OccupancyMap::setThreads) stays off: bench_map
     // measured it no faster than one thread (ratio 1.00-1.03 per world, quiet machine).
+    // With 2+ threads the insertion of a scan runs instead beside the loop's scoring,
+    // physics and next LiDAR scan (mapper_), joined before anything reads the map.
   }
 
   EpisodeSummary run() {
@@ -246,34 +249,57 @@ class Episode {
   }
 
   // Sense and map: one LiDAR scan into the robot's map (and the autonomy's perception).
+  // The scans alternate between two buffers: the mapper may still read the last one
+  // while the LiDAR writes this one.
   void sense(double t) {
     auto t0 = Clock::now();
-    lidar_.scan(vehicle_.sensorPose(), t, scan_);
+    cur_ ^= 1;
+    lidar_.scan(vehicle_.sensorPose(), t, scans_[cur_]);
     have_scan_ = true;
     sum_.stages.lidar += secondsSince(t0);
+    joinMap();  // the last scan's insertion (the map is updated in scan order)
     t0 = Clock::now();
-    map_.insertScan(scan_);
-    if (tick_ == 0)
-      seedStartGround(map_, vehicle_.pose(), config_.episode.start_ground_radius, config_.episode.start_air_radius,
-                      config_.episode.start_air_height);
+    const Pose start = vehicle_.pose();
+    const bool first = tick_ == 0;
+    mapper_.submit([this, k = cur_, first, start] {
+      map_.insertScan(scans_[k]);
+      if (first)
+        seedStartGround(map_, start, config_.episode.start_ground_radius, config_.episode.start_air_radius,
+                        config_.episode.start_air_height);
+    });
+    mapping_ = true;
     sum_.stages.map_insert += secondsSince(t0);
+  }
+
+  // Waits for the scan in the mapper, then writes its metrics row (the known volume
+  // is the map's after that scan). Every reader of map_ calls this first.
+  void joinMap() {
+    if (!mapping_) return;
+    const auto t0 = Clock::now();
+    mapping_ = false;
+    mapper_.wait();
+    const auto t1 = Clock::now();
+    sum_.stages.map_insert += std::chrono::duration<double>(t1 - t0).count();
+    const PendingRow& r = pending_row_;
+    recorder_.metricsRow(r.t, r.explored, map_.knownVolume(), r.coverage, r.traveled, r.runtime_ms);
+    sum_.stages.metrics += secondsSince(t1);
   }
 
   // Score and record the scan: metrics.csv and trajectory.csv rows.
   void record(double t) {
     const auto t0 = Clock::now();
-    autonomy_.observe(scan_, vehicle_.pose());
-    scoring_.addScan(scan_);
+    autonomy_.observe(scan(), vehicle_.pose());
+    scoring_.addScan(scan());
     const Pose pose = vehicle_.pose();
-    // Kept incrementally by the map's insertion: per scan, no walk over the tree.
-    recorder_.metricsRow(t, scoring_.explored(), map_.knownVolume(), scoring_.coverage(), scoring_.traveled(),
-                         pending_runtime_ms_);
+    // The metrics row is written once the map has this scan (joinMap): its known
+    // volume is kept incrementally by the insertion, no walk over the tree.
+    pending_row_ = {t, scoring_.explored(), scoring_.coverage(), scoring_.traveled(), pending_runtime_ms_};
     recorder_.trajectoryRow(t, pose);
     pending_runtime_ms_ = 0;
     ++sum_.scans;
     sum_.stages.metrics += secondsSince(t0);
     if (snapshots_) {
-      seen_.addScan(scan_, t);
+      seen_.addScan(scan(), t);
       trail_.push_back(pose.position);
     }
   }
@@ -302,7 +328,8 @@ class Episode {
 
   // Plan: one detector window and planner update; true when no frontier is left.
   bool plan(const Pose& pose, double t) {
-    const PlanningInput in{map_, scan_, pose, t};
+    joinMap();
+    const PlanningInput in{map_, scan(), pose, t};
     if (auto rec = autonomy_.plan(in)) {
       recorder_.windowRow(sum_.windows, t, *rec);
       ++sum_.windows;
@@ -372,6 +399,7 @@ class Episode {
 
   // summary.json as it stands, with status `running`.
   void checkpoint() {
+    joinMap();
     EpisodeSummary s = sum_;
     fill(s, tick_ * vehicle_.dt());
     s.status = "running";
@@ -439,10 +467,12 @@ class Episode {
         end("error", e.what());
       }
     };
+    attempt([&] { joinMap(); });
     attempt([&] { recorder_.closeCsvs(); });
     if (snapshots_ && last_snapshot_t_ != sim_time) attempt([&] { snapshot(sim_time); });
     attempt([&] { background_.wait(); });
     sum_.stages.snapshot_render = background_.busySeconds();
+    sum_.stages.map_insert_work = mapper_.busySeconds();
     attempt([&] { recorder_.writeMap(map_); });
     fill(sum_, sim_time);
     progress(sum_.sim_time_s, true);
@@ -475,8 +505,14 @@ class Episode {
   long tick_ = 0;
   long scan_every_ = 1, plan_every_ = 1, end_tick_ = 0, snapshot_every_ = 0, checkpoint_every_ = 1;
   bool snapshots_ = false;
-  Scan scan_;
+  Scan scans_[2];  // this scan and the last (which the mapper may still be reading)
+  int cur_ = 1;
+  const Scan& scan() const { return scans_[cur_]; }
   bool have_scan_ = false;
+  bool mapping_ = false;  // a scan is in the mapper
+  struct PendingRow {     // the metrics row of the scan in the mapper, but its known volume
+    double t = 0, explored = 0, coverage = 0, traveled = 0, runtime_ms = 0;
+  } pending_row_;
   double pending_runtime_ms_ = 0;  // planning-cycle runtime since the last metrics row
   double window_ms_sum_ = 0, window_cpu_ms_sum_ = 0, planner_ms_sum_ = 0, attempts_sum_ = 0, successes_sum_ = 0;
   SeenVoxels seen_;
@@ -484,6 +520,9 @@ class Episode {
   double last_snapshot_t_ = -1;
   Clock::time_point last_progress_ = Clock::now();
   EpisodeSummary sum_;
+  // The map's insertion of the last scan (joinMap). Last: destroyed first, while the
+  // map and the scan it may be reading still exist.
+  BackgroundWorker mapper_;
 };
 
 }  // namespace

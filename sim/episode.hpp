@@ -51,7 +51,8 @@ struct EpisodeOptions {
 struct StageTimes {
   double physics = 0;     // Vehicle::step
   double lidar = 0;       // Lidar::scan (Embree)
-  double map_insert = 0;  // OccupancyMap::insertScan
+  double map_insert = 0;  // the loop's time on OccupancyMap::insertScan (all of it with 1 thread)
+  double map_insert_work = 0;  // the insertion itself (beside the loop with 2+ threads)
   double metrics = 0;     // ExploredVolume, known volume, CSV rows
   double view = 0;        // LocalView::build
   double detector = 0;    // FrontierDetector::detect

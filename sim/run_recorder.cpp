@@ -87,7 +87,8 @@ std::string summaryToJson(const EpisodeSummary& s) {
                        {"map_insert", rounded(t.map_insert, 3)}, {"metrics", rounded(t.metrics, 3)},
                        {"view", rounded(t.view, 3)},             {"detector", rounded(t.detector, 3)},
                        {"planner", rounded(t.planner, 3)},       {"snapshot", rounded(t.snapshot, 3)},
-                       {"snapshot_render", rounded(t.snapshot_render, 3)}};
+                       {"snapshot_render", rounded(t.snapshot_render, 3)},
+                       {"map_insert_work", rounded(t.map_insert_work, 3)}};
   // Bytes that are not UTF-8 (a world's name may hold any) are replaced, not fatal.
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }

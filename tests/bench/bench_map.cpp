@@ -10,6 +10,7 @@
 
 #include "detector/local_view.hpp"
 #include "detector/map.hpp"
+#include "sim/background_worker.hpp"
 #include "sim/config.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
@@ -255,6 +256,32 @@ void BM_LocalViewWorld(benchmark::State& state) {
   state.SetLabel(std::string(kWorlds[state.range(0)]) + " 40x40 m");
 }
 
+// The episode's sense stage over 8 scans (the poses near the start in turn): each LiDAR
+// scan, then its insertion, either in line (arg 0: one thread) or on the mapper beside
+// the next scan (arg 1: as runs with 2+ threads do, joined before the next insertion).
+void BM_ScanAndMapWorld(benchmark::State& state) {
+  RealWorld& w = realWorld(int(state.range(0)));
+  const bool beside = state.range(1) != 0;
+  const std::size_t poses = std::min<std::size_t>(5, w.poses.size());
+  Lidar lidar(*w.scene, w.lidar, 1);
+  std::unique_ptr<OccupancyMap> m;
+  Scan scans[2];
+  for (auto _ : state) {
+    state.PauseTiming();
+    m = std::make_unique<OccupancyMap>(w.map);
+    state.ResumeTiming();
+    BackgroundWorker mapper(beside);
+    for (int k = 0; k < 8; ++k) {
+      lidar.scan(w.poses[std::size_t(k) % poses], 0.2 * k, scans[k % 2]);
+      mapper.wait();
+      mapper.submit([&m, &scans, k] { m->insertScan(scans[k % 2]); });
+    }
+    mapper.wait();
+    benchmark::DoNotOptimize(m->knownVolume());
+  }
+  state.SetLabel(std::string(kWorlds[state.range(0)]) + (beside ? " insertion beside the scans" : " in line"));
+}
+
 // Arguments: world, fast path, threads (the reference path is one thread).
 BENCHMARK(BM_InsertWorld)
     ->ArgsProduct({{0, 1, 2}, {0}, {1}})
@@ -264,6 +291,11 @@ BENCHMARK(BM_InsertWorld)
     ->ComputeStatistics("min", minOf);
 BENCHMARK(BM_LocalViewWorld)
     ->ArgsProduct({{0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minOf);
+BENCHMARK(BM_ScanAndMapWorld)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ComputeStatistics("min", minOf);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -379,6 +380,11 @@ TEST(Episode, ThreadCountDoesNotChangeTheRunsFiles) {
     EXPECT_EQ(readFile(a + "/map.bt"), readFile(b + "/map.bt")) << b;
     const std::string wa = readFile(a + "/windows.csv"), wb = readFile(b + "/windows.csv");
     for (int col : {0, 1, 2, 3, 4, 5, 6, 7, 18}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
+    // metrics.csv but its last column (the planning cycles' wall time): the known
+    // volume is written after the scan's insertion, which 2+ threads run beside the loop.
+    const std::string ma = readFile(a + "/metrics.csv"), mb = readFile(b + "/metrics.csv");
+    for (int col : {0, 1, 2, 3, 4}) EXPECT_EQ(column(ma, col), column(mb, col)) << "metrics column " << col;
+    EXPECT_GT(std::count(ma.begin(), ma.end(), '\n'), 90) << a;  // a row per scan
     int pictures = 0;
     for (const auto& e : std::filesystem::directory_iterator(a + "/snapshots")) {
       const std::string name = e.path().filename().string();
