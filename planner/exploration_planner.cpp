@@ -654,6 +654,11 @@ struct ExplorationPlanner::Impl {
   // The vehicle could not drive on, whatever the view says (an obstacle it does
   // not show): the roadmap edges leading ahead from the nearest node go, and the
   // wedge_abandon-th wedge of the run, and every one after it, abandons the goal (PlannerParams).
+  // They go with the view's refusals (`removed`), restored with them when nothing is
+  // reachable: a wedge is often the approach, not the edge (corridor, Ada, seed 10 with
+  // terrain.tall_neighbour_is_step false: wedged turning back at a door, the robot lost the
+  // edge it had just driven in on, the room's roadmap was cut off and the run ended
+  // stranded at 263 s).
   void onWedged(const Pose& robot, const Eigen::Vector3d& rp, double time_s) {
     const Eigen::Vector2d heading(std::cos(robot.yaw), std::sin(robot.yaw));
     for (int u : graph.within(rp, pp.merge_radius + 0.5)) {
@@ -663,7 +668,7 @@ struct ExplorationPlanner::Impl {
         if (d.norm() > 1e-6 && d.normalized().dot(heading) > std::cos(kPi / 4)) ahead.push_back(e.to);
       }
       for (int v : ahead) {
-        graph.removeEdge(u, v);
+        if (graph.removeEdge(u, v)) removed.emplace_back(u, v);
         driven.erase(edgeKey(u, v));
         ++stats.edges_removed;
       }

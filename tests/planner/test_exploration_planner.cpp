@@ -766,6 +766,43 @@ TEST(ExplorationPlannerRecovery, AWedgedVehicleBacksOff) {
   EXPECT_EQ(p.goalsAbandoned(), 1);
 }
 
+TEST(ExplorationPlannerRecovery, EdgesAWedgeRemovedAreRestoredWhenNothingIsReachable) {
+  // A chain from (-4, 0) east to a frontier at (10, 0), a branch from (5, 0) to another
+  // at (5, 3). Pinned at (0, 0) heading east, the robot backs off twice (the second
+  // wedge abandons the goal) and the edges ahead go; from (-4, 0) the other frontier is
+  // cut off. Once nothing is reachable they come back (once per stuck_time) with the
+  // view's refusals, and the robot has a goal again.
+  ExplorationPlanner p = makePlanner();
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  b.chain(root, -4, 0);
+  const int mid = b.chain(root, 5, 0);
+  b.frontier(b.chain(mid, 10, 0), 100.0);
+  b.frontier(b.chain(mid, 5, 3), 10.0);
+  update(p, b.w, at(0, 0), 0.0);
+  ASSERT_TRUE(p.hasGoal());
+  ASSERT_LT((p.goal() - node(10, 0)).norm(), 1e-9);
+  const size_t edges = p.roadmapEdges().size();
+  const PlannerParams pp;
+  double t = 0.0;
+  for (; p.goalsAbandoned() == 0; t += 0.005) p.command(at(0, 0), t, 0.005);
+  EXPECT_EQ(p.recoveries(), 2);
+  EXPECT_LT(p.roadmapEdges().size(), edges);
+  WindowResult only_root;  // backed off to (-4, 0), where the detector grows nothing
+  only_root.nodes = {node(-4, 0)};
+  only_root.parents = {-1};
+  only_root.gains = {0.0};
+  bool restored = false;
+  for (double u = t + 0.5; u < t + pp.stuck_time + 1.0 && !restored; u += 0.5) {
+    update(p, only_root, at(-4, 0), u);
+    restored = p.roadmapEdges().size() == edges;
+  }
+  EXPECT_TRUE(restored);
+  EXPECT_GE(p.stats().edges_restored, 1);
+  EXPECT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - node(5, 3)).norm(), 1e-9);
+}
+
 TEST(ExplorationPlannerRecovery, NoRecoveryWhileMovingOrIdle) {
   ExplorationPlanner p = makePlanner();
   for (int k = 0; k <= 1000; ++k) EXPECT_EQ(p.command(at(0, 0), k * 0.005, 0.005).forward, 0.0);  // no goal
