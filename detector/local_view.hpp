@@ -30,12 +30,13 @@ struct TerrainParams {
                                     // staircase: at 22 no tree grew up the hillside's 20 deg slope in
                                     // 120 s (ada, dsvp), at 25 DSVP's did (measured here)
   double max_step = 0.25;           // m; largest surface height jump between neighbours
-  bool tall_neighbour_is_step = true;  // a neighbour whose surface is more than vehicle_height above
-                                    // a cell is a step that makes the cell untraversable (as before);
-                                    // false: it is an obstacle (a jamb or shelf whose top reads as a
+  bool tall_neighbour_is_step = false;  // false: a neighbour whose surface is more than vehicle_height
+                                    // above a cell is an obstacle (a jamb or shelf whose top reads as a
                                     // surface), kept off by the body check, not a step for the floor
-                                    // beside it. (Corridor, Ada, seed 6: the floor cells of a 2 m door
-                                    // beside a jamb read 1.80 m refused the body there; logged.)
+                                    // beside it; true: a step that makes the cell untraversable (the
+                                    // rule before). Corridor/Ada seed 6: the floor cells of a 2 m door
+                                    // beside a jamb read 1.80 m refused the body there (logged);
+                                    // corridor, 10 seeds: coverage Ada 0.893 -> 0.920, DSVP 0.927 -> 0.955
   double search_up = 1.5;           // m above the reference level to look for a surface
   double search_down = 2.0;         // m below the reference level to look for a surface
   double window_margin = 5.0;       // m beyond the detector window that the view covers

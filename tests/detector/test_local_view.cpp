@@ -293,19 +293,20 @@ TEST(LocalView, UnknownGroundInTheFootprintNeedsSomeKnownSupport) {
   EXPECT_NEAR(v.nodeAt(0.5, 0.1)->z(), 0.75, 1e-6);
 }
 
-// A stray block of hits 0.9-1.2 m over the floor (as a door jamb's edge gives): its top is a
-// "surface" with clearance, a step up from the floor cells beside it, which are then not
+// A stray block of hits 0.6-0.9 m over the floor (as a door jamb's edge gives): its top is a
+// "surface" with clearance, a step up from the floor cells beside it (lower than
+// vehicle_height: a step under either tall-neighbour rule), which are then not
 // traversable. A robot standing on one of them still stands there: with `standing`, the
 // cells under it at its level are traversable and edges leave its node.
 TEST(LocalView, TheRobotStandsOnTheCellsUnderIt) {
   OccupancyMap m(params(0.3));
   fill(m, {-5, -5, -0.3}, {5, 5, 0}, true);
   fill(m, {-5, -5, 0}, {5, 5, 2.4}, false);
-  fill(m, {0.6, 0, 0.9}, {0.9, 0.3, 1.2}, true);
+  fill(m, {0.6, 0, 0.6}, {0.9, 0.3, 0.9}, true);
   const Eigen::Vector3d robot(0.15, 0.15, 0), away(-2.0, 0.15, 0);
   LocalView plain;
   plain.build(m, rect(-4, -4, 4, 4), 0.0);
-  ASSERT_NEAR(*plain.surfaceHeight(0.75, 0.15), 1.2, 1e-6);  // the stray "surface"
+  ASSERT_NEAR(*plain.surfaceHeight(0.75, 0.15), 0.9, 1e-6);  // the stray "surface"
   EXPECT_FALSE(plain.cell(0.45, 0.15)->traversable);          // beside it: a step
   EXPECT_FALSE(plain.nodeValid(robot));
   EXPECT_FALSE(plain.edgeTraversable(robot, away));
@@ -336,6 +337,7 @@ TEST(LocalView, MatchesABruteForceOracleOnRandomMaps) {
     m.tree().updateInnerOccupancy();
     m.tree().prune();
     TerrainParams tp;
+    tp.tall_neighbour_is_step = trial >= 2;  // both rules for tall neighbours
     LocalView v(tp);
     const double ref = 0.2 * trial;
     v.build(m, rect(-5.3, -4.9, 5.2, 5.1), ref);
@@ -403,7 +405,9 @@ TEST(LocalView, MatchesABruteForceOracleOnRandomMaps) {
               const int x = ix + dx, y = iy + dy;
               if (x < 0 || y < 0 || x >= v.nx() || y >= v.ny() || !v.at(x, y).known) continue;
               const double z = v.at(x, y).z - c.z;
-              if (std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(z) > step) step_ok = false;
+              if (std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(z) > step &&
+                  (tp.tall_neighbour_is_step || z <= tp.vehicle_height))
+                step_ok = false;
               if (z < -band) lower = true;
               if (std::abs(z) > band) continue;
               const Eigen::Vector3d row(dx, dy, 1);

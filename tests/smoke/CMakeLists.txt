@@ -11,28 +11,29 @@
 set(SMOKE_DURATION 120)
 # Measured with the faithful detectors (Alg. 3's stop rule, DSVP's box edge check,
 # frontier-voxel bias, pruned graph and goal-to-goal cadence), the body-shaped
-# edge checks, planner.frontier_check_range and the safety layer reading the view's
-# cells at their centres (safety.view_cell_extent 0), seed 1, 120 s; floors at 70%.
-set(SMOKE_MIN_corridor_ada 1864)  # measured: 2663 m^3
-set(SMOKE_MIN_corridor_dsvp 2308)  # measured: 3296 m^3
-set(SMOKE_MIN_forest_ada 6999)  # measured: 9999 m^3
-set(SMOKE_MIN_forest_dsvp 7225)  # measured: 10322 m^3
-set(SMOKE_MIN_garage_ada 6096)  # measured: 8708 m^3
-set(SMOKE_MIN_garage_dsvp 6788)  # measured: 9696 m^3
+# edge checks, planner.frontier_check_range, the safety layer reading the view's
+# cells at their centres (safety.view_cell_extent 0), tall neighbours as obstacles
+# (terrain.tall_neighbour_is_step false) and wedged edges restorable, seed 1, 120 s;
+# floors at 70%.
+set(SMOKE_MIN_corridor_ada 1685)  # measured: 2408 m^3
+set(SMOKE_MIN_corridor_dsvp 1760)  # measured: 2515 m^3
+set(SMOKE_MIN_forest_ada 8142)  # measured: 11632 m^3
+set(SMOKE_MIN_forest_dsvp 6521)  # measured: 9317 m^3
+set(SMOKE_MIN_garage_ada 4654)  # measured: 6649 m^3
+set(SMOKE_MIN_garage_dsvp 4351)  # measured: 6217 m^3
 # The worlds of issue 13 (0.8-0.9 m doors, 19-20 deg slopes, 5 cm curbs). In the office
-# no edge passes the 0.8-0.9 m doors with terrain.body_margin 0.15 (README, known
-# limits): Ada ends 'complete' at 25.5 s (0 of 13 frontiers reachable), DSVP 'complete'
-# at 89 s (no frontier left), both without entering a room; 'stuck' is accepted there too.
-set(SMOKE_MIN_office_ada 98)  # measured: 140 m^3
-set(SMOKE_MIN_office_dsvp 435)  # measured: 621 m^3
+# both end 'complete' within 120 s without entering a room (README, known limits);
+# 'stuck' is accepted there too.
+set(SMOKE_MIN_office_ada 434)  # measured: 621 m^3
+set(SMOKE_MIN_office_dsvp 424)  # measured: 606 m^3
 set(SMOKE_ALLOW_STUCK_office ON)
-set(SMOKE_MIN_decks_ada 1886)  # measured: 2695 m^3
-set(SMOKE_MIN_decks_dsvp 1951)  # measured: 2787 m^3
-set(SMOKE_MIN_hillside_ada 1037)  # measured: 1482 m^3
-set(SMOKE_MIN_hillside_dsvp 954)  # measured: 1363 m^3
+set(SMOKE_MIN_decks_ada 2010)  # measured: 2872 m^3
+set(SMOKE_MIN_decks_dsvp 2037)  # measured: 2910 m^3
+set(SMOKE_MIN_hillside_ada 1089)  # measured: 1556 m^3
+set(SMOKE_MIN_hillside_dsvp 1173)  # measured: 1676 m^3
 # The two ablations in one world.
-set(SMOKE_MIN_corridor_ada-window 1803)  # measured: 2576 m^3
-set(SMOKE_MIN_corridor_ada-sampling 1677)  # measured: 2396 m^3
+set(SMOKE_MIN_corridor_ada-window 1785)  # measured: 2551 m^3
+set(SMOKE_MIN_corridor_ada-sampling 2635)  # measured: 3765 m^3
 
 function(smoke_run world detector)
   set(name smoke.${world}.${detector})
