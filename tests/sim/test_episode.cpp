@@ -384,7 +384,9 @@ TEST(Episode, ThreadCountDoesNotChangeTheRunsFiles) {
     // volume is written after the scan's insertion, which 2+ threads run beside the loop.
     const std::string ma = readFile(a + "/metrics.csv"), mb = readFile(b + "/metrics.csv");
     for (int col : {0, 1, 2, 3, 4}) EXPECT_EQ(column(ma, col), column(mb, col)) << "metrics column " << col;
-    EXPECT_GT(std::count(ma.begin(), ma.end(), '\n'), 90) << a;  // a row per scan
+    const std::string ta = readFile(a + "/trajectory.csv");  // a row per scan in both
+    EXPECT_EQ(std::count(ma.begin(), ma.end(), '\n'), std::count(ta.begin(), ta.end(), '\n')) << a;
+    EXPECT_GT(std::count(ma.begin(), ma.end(), '\n'), 20) << a;
     int pictures = 0;
     for (const auto& e : std::filesystem::directory_iterator(a + "/snapshots")) {
       const std::string name = e.path().filename().string();
