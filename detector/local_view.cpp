@@ -20,6 +20,7 @@ struct ColumnFill {
   long base[3];  // octree key of the box's first voxel
   long size[3];  // box size in voxels (x, y, z)
   float occ_thres;
+  long stride;   // columns per row of `out` (size[0] for a box of its own)
 
   // node covers keys [k, k + n) per axis.
   void visit(const octomap::OcTreeNode* node, long n, long kx, long ky, long kz) {
@@ -30,7 +31,7 @@ struct ColumnFill {
       const long z0 = std::max(kz - base[2], 0L), z1 = std::min(kz + n - base[2], size[2]);
       for (long y = y0; y < y1; ++y)
         for (long x = x0; x < x1; ++x) {
-          std::uint8_t* col = out + (std::size_t(y) * size[0] + x) * size[2];
+          std::uint8_t* col = out + (std::size_t(y) * stride + x) * size[2];
           std::fill(col + z0, col + z1, s);
         }
       return;
@@ -70,6 +71,73 @@ bool LocalView::index(double x, double y, int& ix, int& iy) const {
   return true;
 }
 
+// The voxel states of the view's columns, kz0 .. kz0 + nz - 1, into column_. A rebuild
+// descends the tree once over the whole box; the incremental path copies each column of
+// the last build that the map did not change since (OccupancyMap::changedColumnsSince)
+// and descends only over the 8 x 8 column tiles holding the others. The same bytes either
+// way (tested against the rebuild).
+void LocalView::fillColumns(const OccupancyMap& map, long kz0, int nz) {
+  const octomap::OcTree& tree = map.tree();
+  const long off = 32768;  // octomap's tree_max_val (16-level tree): key = index + off
+  const std::uint64_t revision = map.revision();
+  const std::size_t n = std::size_t(nx_) * ny_ * nz;
+  // One descent over the nodes that overlap the box; pruned leaves cover several cells.
+  // Hand-written instead of leaf_bbx_iterator: the cost is the cache miss on each node,
+  // so the children are prefetched before the descent into them.
+  auto fill = [&](long x0, long y0, long sx, long sy) {  // box in view cells
+    ColumnFill f{tree, column_.data() + (std::size_t(y0) * nx_ + x0) * nz, {kx0_ + x0 + off, ky0_ + y0 + off, kz0 + off},
+                 {sx, sy, nz}, tree.getOccupancyThresLog(), nx_};
+    if (tree.getRoot() != nullptr) f.visit(tree.getRoot(), long(1) << tree.getTreeDepth(), 0, 0, 0);
+  };
+  changes_.clear();
+  const bool reuse = params_.incremental && last_.valid && last_.map == map.instance() && last_.kz0 == kz0 &&
+                     last_.nz == nz && last_.cell == cell_ && map.changedColumnsSince(last_.revision, changes_);
+  if (!reuse) {
+    column_.assign(n, kUnknown);
+    fill(0, 0, nx_, ny_);
+  } else {
+    // The last build's columns the map changed since.
+    dirty_.assign(std::size_t(last_.nx) * last_.ny, 0);
+    for (const std::uint32_t c : changes_) {
+      const long x = long(c >> 16) - off - last_.kx0, y = long(c & 0xffff) - off - last_.ky0;
+      if (x >= 0 && y >= 0 && x < last_.nx && y < last_.ny) dirty_[std::size_t(y) * last_.nx + x] = 1;
+    }
+    // Tiles of 8 x 8 columns, aligned to the octree's nodes of 8 voxels.
+    const auto tile = [](long v) { return v >= 0 ? v / 8 : -((7 - v) / 8); };  // floor(v / 8)
+    const long tx0 = tile(kx0_), ty0 = tile(ky0_);
+    const long ntx = tile(kx0_ + nx_ - 1) - tx0 + 1, nty = tile(ky0_ + ny_ - 1) - ty0 + 1;
+    tiles_.assign(std::size_t(ntx) * nty, 0);
+    last_column_.swap(column_);  // column_ still held the last build's columns
+    column_.resize(n);
+    for (int iy = 0; iy < ny_; ++iy) {
+      const long ly = ky0_ + iy - last_.ky0;
+      for (int ix = 0; ix < nx_; ++ix) {
+        const long lx = kx0_ + ix - last_.kx0;
+        if (lx >= 0 && ly >= 0 && lx < last_.nx && ly < last_.ny && !dirty_[std::size_t(ly) * last_.nx + lx]) {
+          std::copy_n(&last_column_[(std::size_t(ly) * last_.nx + lx) * nz], nz,
+                      &column_[(std::size_t(iy) * nx_ + ix) * nz]);
+        } else {
+          tiles_[std::size_t(tile(ky0_ + iy) - ty0) * ntx + std::size_t(tile(kx0_ + ix) - tx0)] = 1;
+        }
+      }
+    }
+    for (long ty = 0; ty < nty; ++ty)
+      for (long tx = 0; tx < ntx; ++tx) {
+        if (!tiles_[std::size_t(ty) * ntx + tx]) continue;
+        const long x0 = std::max(0L, (tx0 + tx) * 8 - kx0_), x1 = std::min(long(nx_), (tx0 + tx + 1) * 8 - kx0_);
+        const long y0 = std::max(0L, (ty0 + ty) * 8 - ky0_), y1 = std::min(long(ny_), (ty0 + ty + 1) * 8 - ky0_);
+        for (long y = y0; y < y1; ++y)
+          std::fill_n(&column_[(std::size_t(y) * nx_ + x0) * nz], std::size_t(x1 - x0) * nz, kUnknown);
+        fill(x0, y0, x1 - x0, y1 - y0);
+        ++stats_.tiles_filled;
+      }
+    stats_.tiles_total += ntx * nty;
+  }
+  ++(reuse ? stats_.incremental : stats_.rebuilds);
+  // column_ keeps this build's columns until the next build reuses them.
+  last_ = {params_.incremental, map.instance(), revision, kx0_, ky0_, nx_, ny_, kz0, nz, cell_};
+}
+
 void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
                       const std::optional<Eigen::Vector2d>& standing) {
   const octomap::OcTree& tree = map.tree();
@@ -104,15 +172,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   const long kz0 = long(std::floor(f * (ref_z - P.search_down - cell_)));
   const long kz1 = long(std::floor(f * (ref_z + P.search_up + P.vehicle_height + cell_)));
   const int nz = int(kz1 - kz0 + 1);
-  column_.assign(std::size_t(nx_) * ny_ * nz, kUnknown);
-
-  // One descent over the nodes that overlap the box; pruned leaves cover several cells.
-  // Hand-written instead of leaf_bbx_iterator: the cost is the cache miss on each node,
-  // so the children are prefetched before the descent into them.
-  const long off = 32768;  // octomap's tree_max_val (16-level tree)
-  ColumnFill fill{tree, column_.data(), {kx0_ + off, ky0_ + off, kz0 + off}, {nx_, ny_, nz},
-                  tree.getOccupancyThresLog()};
-  if (tree.getRoot() != nullptr) fill.visit(tree.getRoot(), long(1) << tree.getTreeDepth(), 0, 0, 0);
+  fillColumns(map, kz0, nz);
 
   // Per column: the surface nearest ref_z among occupied voxels with known free just above,
   // preferring those with vehicle_height of clearance (so a table top or the slab of the

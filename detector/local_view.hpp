@@ -42,6 +42,8 @@ struct TerrainParams {
   double window_margin = 5.0;       // m beyond the detector window that the view covers
   double slope_radius = 0.9;        // m; plane-fit neighbourhood for the slope (averages out
                                     // the voxel staircase of a ramp)
+  bool incremental = true;          // reuse the last build's columns that the map did not change
+                                    // (the same view as a rebuild, tested; false: rebuild in full)
 
   template <class V>
   void visit(V& v) {
@@ -59,6 +61,7 @@ struct TerrainParams {
     v("search_down", search_down);
     v("window_margin", window_margin);
     v("slope_radius", slope_radius);
+    v("incremental", incremental);
   }
 };
 
@@ -94,6 +97,14 @@ class LocalView {
              const std::optional<Eigen::Vector2d>& standing = std::nullopt);
 
   const TerrainParams& params() const { return params_; }
+  // How the builds filled their columns (TerrainParams::incremental).
+  struct BuildStats {
+    long rebuilds = 0;      // builds that descended over the whole box
+    long incremental = 0;   // builds that reused the last one's unchanged columns
+    long tiles_filled = 0;  // 8 x 8 column tiles descended into by incremental builds
+    long tiles_total = 0;   // tiles of those builds' boxes
+  };
+  const BuildStats& buildStats() const { return stats_; }
   const Rect& area() const { return area_; }
   double cellSize() const { return cell_; }
 
@@ -134,10 +145,25 @@ class LocalView {
   std::vector<int> footprint_lin_;              // the same as offsets into cells_
   mutable std::vector<double> surface_;         // footprint surface memo per cell, NaN: none
   int footprint_reach_ = 0;                     // largest |dx|, |dy| of the footprint
-  std::vector<std::uint8_t> column_;            // scratch: per-column voxel states
+  std::vector<std::uint8_t> column_;            // per-column voxel states of the last build
+  // What column_ holds (the last build), for the incremental fill.
+  struct LastBuild {
+    bool valid = false;
+    std::uint64_t map = 0, revision = 0;  // OccupancyMap::instance(), revision() at the build
+    long kx0 = 0, ky0 = 0;
+    int nx = 0, ny = 0;
+    long kz0 = 0;
+    int nz = 0;
+    double cell = 0;
+  } last_;
+  std::vector<std::uint8_t> last_column_;       // scratch: the build before, being reused
+  std::vector<std::uint32_t> changes_;          // scratch: columns the map changed since
+  std::vector<std::uint8_t> dirty_, tiles_;     // scratch: changed columns, tiles to fill
+  BuildStats stats_;
   std::vector<double> sat_;                     // scratch: summed-area tables for the slope fit
 
   bool index(double x, double y, int& ix, int& iy) const;
+  void fillColumns(const OccupancyMap& map, long kz0, int nz);
   // Surface under the footprint at x,y: the cell's, else the mean of the known traversable
   // cells within the footprint.
   std::optional<double> footprintSurface(double x, double y) const;

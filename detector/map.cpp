@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -40,6 +41,8 @@ octomap::Pointcloud scanToCloud(const Scan& scan, double max_range) {
 
 OccupancyMap::OccupancyMap(const MapParams& params)
     : params_(params), tree_(std::make_unique<octomap::OcTree>(params.resolution)) {
+  static std::atomic<std::uint64_t> instances{0};
+  instance_ = ++instances;
   tree_->setProbHit(params.prob_hit);
   tree_->setProbMiss(params.prob_miss);
   tree_->setOccupancyThres(params.occ_threshold);
@@ -68,6 +71,19 @@ void OccupancyMap::insertScanReference(const Scan& scan) {
   const octomap::point3d o(float(scan.origin().x()), float(scan.origin().y()), float(scan.origin().z()));
   tree_->insertPointCloud(cloud, o, params_.max_range, /*lazy_eval=*/false, /*discretize=*/false);
   known_volume_size_ = SIZE_MAX;  // recompute on the next knownVolume()
+  invalidateLog();
+}
+
+void OccupancyMap::invalidateLog() {
+  log_start_ = revision() + 1;
+  log_.clear();
+  log_valid_from_ = log_start_;
+}
+
+bool OccupancyMap::changedColumnsSince(std::uint64_t since, std::vector<std::uint32_t>& out) const {
+  if (since < log_valid_from_ || since > revision()) return false;
+  out.insert(out.end(), log_.begin() + std::ptrdiff_t(since - log_start_), log_.end());
+  return true;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -111,6 +127,7 @@ struct OccupancyMap::Scratch {
   std::vector<OccupancyMapCellBuffer> parts;  // free cells per thread (threads > 1)
   std::vector<OccupancyMapScratchCell> occ_cells;
   std::vector<std::uint64_t> items, tmp;  // Morton code, bit 63 = occupied
+  std::vector<std::uint32_t> changed;     // this scan's changed columns (for the log)
   octomap::KeyRay ray;
 };
 
@@ -138,6 +155,10 @@ std::uint64_t compact3(std::uint64_t v) {
 // x in bit 0, y in bit 1, z in bit 2 of each triple: the octree's child index order.
 std::uint64_t morton(const octomap::OcTreeKey& k) {
   return spread3(k[0]) | (spread3(k[1]) << 1) | (spread3(k[2]) << 2);
+}
+// The column (x << 16 | y) of a Morton code.
+std::uint32_t column(std::uint64_t c) {
+  return std::uint32_t(compact3(c) << 16) | std::uint32_t(compact3(c >> 1) & 0xffff);
 }
 octomap::OcTreeKey unmorton(std::uint64_t c) {
   return octomap::OcTreeKey(octomap::key_type(compact3(c)), octomap::key_type(compact3(c >> 1)),
@@ -256,6 +277,8 @@ struct BatchUpdater {
   octomap::OcTree& t;
   float hit, miss, cmin, cmax;
   unsigned depth_max;
+  float occ_thres;
+  std::vector<std::uint32_t>& changed;  // columns of voxels whose state changed
   std::size_t new_leaves = 0;  // finest-depth nodes created (newly known voxels)
 
   // True when the update of this item cannot change a node of value lo (clamped).
@@ -268,8 +291,10 @@ struct BatchUpdater {
   bool apply(octomap::OcTreeNode* node, bool just_created, unsigned depth, std::uint64_t* b, std::uint64_t* e) {
     if (depth == depth_max) {  // one item per leaf: keys are unique
       new_leaves += just_created;
-      if (aborted(*b, node->getLogOdds())) return false;
+      const float lo = node->getLogOdds();
+      if (aborted(*b, lo)) return false;
       t.updateNodeLogOdds(node, (*b & kOccBit) ? hit : miss);
+      if (just_created || (lo >= occ_thres) != (node->getLogOdds() >= occ_thres)) changed.push_back(column(*b));
       return true;
     }
     if (!t.nodeHasChildren(node) && !just_created) {
@@ -423,9 +448,22 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
   std::uint64_t* b = S.items.data();
   std::uint64_t* e = b + S.items.size();
   bool volume_valid = known_volume_size_ == tree_->size();
+  S.changed.clear();
+  struct LogChanges {  // the scan's changed columns, once each, on every return
+    OccupancyMap& m;
+    std::vector<std::uint32_t>& c;
+    ~LogChanges() {
+      std::sort(c.begin(), c.end());
+      c.erase(std::unique(c.begin(), c.end()), c.end());
+      // A consumer that lags this far rebuilds from scratch (a bound on the log's memory).
+      if (m.log_.size() + c.size() > (std::size_t(1) << 24)) m.invalidateLog();
+      m.log_.insert(m.log_.end(), c.begin(), c.end());
+    }
+  } log{*this, S.changed};
   if (tree_->getRoot() == nullptr) {
     // The first update creates the root (protected member): let octomap do that one.
     tree_->updateNode(unmorton(*b & kCodeMask), bool(*b & kOccBit), false);
+    S.changed.push_back(column(*b));
     volume_valid = false;
     ++b;
     if (b == e) return;
@@ -435,7 +473,9 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
                   tree_->getProbMissLog(),
                   tree_->getClampingThresMinLog(),
                   tree_->getClampingThresMaxLog(),
-                  tree_->getTreeDepth()};
+                  tree_->getTreeDepth(),
+                  tree_->getOccupancyThresLog(),
+                  S.changed};
   up.apply(tree_->getRoot(), false, 0, b, e);
   if (volume_valid) {
     known_volume_ += double(up.new_leaves) * res * res * res;
@@ -481,7 +521,10 @@ double OccupancyMap::knownVolume() const {
 double OccupancyMap::resolution() const { return tree_->getResolution(); }
 
 const octomap::OcTree& OccupancyMap::tree() const { return *tree_; }
-octomap::OcTree& OccupancyMap::tree() { return *tree_; }
+octomap::OcTree& OccupancyMap::tree() {
+  invalidateLog();
+  return *tree_;
+}
 
 void OccupancyMap::writeBinary(const std::string& path) const {
   // The same bytes as OcTree::writeBinaryConst(path), which also prints " done."

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace octomap {
 class OcTree;
@@ -70,7 +71,20 @@ class OccupancyMap {
   const MapParams& params() const { return params_; }
 
   const octomap::OcTree& tree() const;
+  // Direct edits: taking this reference tells every consumer of changedColumnsSince that
+  // anything may have changed (edit before the next consumer reads the map).
   octomap::OcTree& tree();
+
+  // The columns (x, y keys packed as x << 16 | y) in which a voxel changed state
+  // (unknown, free, occupied), for consumers that keep what they derived from the map
+  // (the local view reuses the columns of its last build). revision() counts changes;
+  // changedColumnsSince(r, out) appends the columns changed since revision r and returns
+  // true, or returns false when that is not known (reference insertion, direct edits, a
+  // long log dropped): then anything may have changed. Each scan's columns are listed once.
+  std::uint64_t revision() const { return log_start_ + log_.size(); }
+  // Unique per map object in the process (a consumer's revision is of one map).
+  std::uint64_t instance() const { return instance_; }
+  bool changedColumnsSince(std::uint64_t since, std::vector<std::uint32_t>& out) const;
   // Writes a binary OctoMap file (.bt), readable by octovis and octomap-tools.
   void writeBinary(const std::string& path) const;
 
@@ -80,6 +94,11 @@ class OccupancyMap {
   std::unique_ptr<octomap::OcTree> tree_;
   std::unique_ptr<Scratch> scratch_;
   std::unique_ptr<TaskPool> pool_;  // null: one thread
+  std::uint64_t instance_;
+  std::vector<std::uint32_t> log_;  // changed columns, in order; log_[0] is revision log_start_
+  std::uint64_t log_start_ = 0;
+  std::uint64_t log_valid_from_ = 0;  // revisions before it: not known what changed
+  void invalidateLog();
   mutable double known_volume_ = 0.0;                 // cache of knownVolume()
   mutable std::size_t known_volume_size_ = SIZE_MAX;  // tree size it is valid for
 };

@@ -339,7 +339,6 @@ class Episode {
       window_cpu_ms_sum_ += rec->stats.cpu_ms;
       planner_ms_sum_ += rec->planner_ms;
       pending_runtime_ms_ += rec->detector_ms + rec->view_ms + rec->planner_ms;
-      sum_.stages.view += rec->view_ms / 1000.0;
       sum_.stages.detector += rec->detector_ms / 1000.0;
       sum_.stages.planner += rec->planner_ms / 1000.0;
     }
@@ -452,6 +451,9 @@ class Episode {
     s.abandoned_goals = autonomy_.abandonedGoals();
     s.safety_vetoes = autonomy_.safetyVetoes();
     s.stages.planner += autonomy_.commandSeconds();
+    // The view is built every planning period; between windows too (not in windows.csv).
+    s.stages.view = autonomy_.viewSeconds();
+    autonomy_.viewBuildStats(s.stages);
     s.wall_time_s = secondsSince(wall0_);
     s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0;
   }

@@ -54,11 +54,15 @@ struct StageTimes {
   double map_insert = 0;  // the loop's time on OccupancyMap::insertScan (all of it with 1 thread)
   double map_insert_work = 0;  // the insertion itself (beside the loop with 2+ threads)
   double metrics = 0;     // ExploredVolume, known volume, CSV rows
-  double view = 0;        // LocalView::build
+  double view = 0;        // LocalView::build, every planning cycle (with or without a window)
   double detector = 0;    // FrontierDetector::detect
   double planner = 0;     // ExplorationPlanner::update + command
   double snapshot = 0;    // the loop's time on snapshots (all of it with 1 thread)
   double snapshot_render = 0;  // rendering and PNG writing (beside the loop with 2+ threads)
+  // How the local view filled its columns (terrain.incremental): builds that descended the
+  // whole box, builds that reused the last one's unchanged columns, and of those builds'
+  // 8 x 8 column tiles how many were descended into.
+  long view_rebuilds = 0, view_incremental = 0, view_tiles_filled = 0, view_tiles_total = 0;
 };
 
 struct EpisodeSummary {
@@ -150,6 +154,10 @@ class Autonomy {
   virtual std::optional<Eigen::Vector3d> goal() const { return std::nullopt; }
   // Wall seconds spent in command() so far (planner stage of the profile).
   virtual double commandSeconds() const { return 0; }
+  // Wall seconds spent building the local view so far, in every planning cycle (view stage).
+  virtual double viewSeconds() const { return 0; }
+  // Writes the local view's build counts into `t` (view_* fields).
+  virtual void viewBuildStats(StageTimes& t) const { (void)t; }
 };
 
 // Ada-Detector or DSVP detector (by name) + ExplorationPlanner; seeds derived from `seed`.

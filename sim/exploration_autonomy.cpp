@@ -64,6 +64,7 @@ class ExplorationAutonomy : public Autonomy {
     // layer checks every command against it.
     view_.build(in.map, area, in.robot.position.z(), Eigen::Vector2d(in.robot.position.head<2>()));
     rec.view_ms = msSince(t0);
+    view_s_ += rec.view_ms / 1000.0;
     // Only within this call: the map is this cycle's.
     struct FreshGainScope {
       ExplorationPlanner& p;
@@ -128,6 +129,14 @@ class ExplorationAutonomy : public Autonomy {
   long safetyVetoes() const override { return safety_.stats().vetoed; }
   const WindowResult* lastWindow() const override { return has_window_ ? &window_ : nullptr; }
   double commandSeconds() const override { return command_s_; }
+  double viewSeconds() const override { return view_s_; }
+  void viewBuildStats(StageTimes& t) const override {
+    const LocalView::BuildStats& b = view_.buildStats();
+    t.view_rebuilds = b.rebuilds;
+    t.view_incremental = b.incremental;
+    t.view_tiles_filled = b.tiles_filled;
+    t.view_tiles_total = b.tiles_total;
+  }
 
  private:
   // episode.window_cadence: "period" runs a window every planning period; "goal"
@@ -156,6 +165,7 @@ class ExplorationAutonomy : public Autonomy {
   WindowResult window_;
   bool has_window_ = false;
   double command_s_ = 0;
+  double view_s_ = 0;  // every build, not only the windows' (windows.csv has those)
 };
 
 }  // namespace

@@ -89,6 +89,10 @@ std::string summaryToJson(const EpisodeSummary& s) {
                        {"planner", rounded(t.planner, 3)},       {"snapshot", rounded(t.snapshot, 3)},
                        {"snapshot_render", rounded(t.snapshot_render, 3)},
                        {"map_insert_work", rounded(t.map_insert_work, 3)}};
+  j["view_builds"] = {{"rebuilds", t.view_rebuilds},
+                      {"incremental", t.view_incremental},
+                      {"tiles_filled", t.view_tiles_filled},
+                      {"tiles_total", t.view_tiles_total}};
   // Bytes that are not UTF-8 (a world's name may hold any) are replaced, not fatal.
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }

@@ -266,11 +266,11 @@ void BM_ScanAndMapWorld(benchmark::State& state) {
   Lidar lidar(*w.scene, w.lidar, 1);
   std::unique_ptr<OccupancyMap> m;
   Scan scans[2];
+  BackgroundWorker mapper(beside);  // one thread for all iterations, as in a run
   for (auto _ : state) {
     state.PauseTiming();
     m = std::make_unique<OccupancyMap>(w.map);
     state.ResumeTiming();
-    BackgroundWorker mapper(beside);
     for (int k = 0; k < 8; ++k) {
       lidar.scan(w.poses[std::size_t(k) % poses], 0.2 * k, scans[k % 2]);
       mapper.wait();
@@ -282,6 +282,40 @@ void BM_ScanAndMapWorld(benchmark::State& state) {
   state.SetLabel(std::string(kWorlds[state.range(0)]) + (beside ? " insertion beside the scans" : " in line"));
 }
 
+// The view of each planning cycle as the robot moves: a scan at the next pose near the
+// start goes into the map (not timed), then the view is built over 40 x 40 m around that
+// pose, in full (arg 0) or from the last build's unchanged columns (arg 1,
+// terrain.incremental). Both build the same view (LocalView.IncrementalBuildMatchesARebuild).
+void BM_LocalViewUpdateWorld(benchmark::State& state) {
+  RealWorld& w = realWorld(int(state.range(0)));
+  TerrainParams tp;
+  tp.incremental = state.range(1) != 0;
+  Lidar lidar(*w.scene, w.lidar, 1);
+  OccupancyMap m(w.map);
+  const std::size_t poses = std::min<std::size_t>(12, w.poses.size());
+  std::vector<Scan> scans;
+  for (std::size_t k = 0; k < 3 * poses; ++k) scans.push_back(lidar.scan(w.poses[k % poses], 0.2 * double(k)));
+  for (std::size_t k = 0; k < poses; ++k) m.insertScan(scans[k]);  // the first lap: what is near is known
+  LocalView v(tp);
+  std::size_t k = poses;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (k == scans.size()) k = poses;
+    m.insertScan(scans[k]);
+    const Eigen::Vector2d c = scans[k].sensor_pose.position.head<2>();
+    ++k;
+    Rect area;
+    area.min = c - Eigen::Vector2d(20, 20);
+    area.max = c + Eigen::Vector2d(20, 20);
+    state.ResumeTiming();
+    v.build(m, area, w.world.start.position.z(), c);
+    benchmark::DoNotOptimize(v.cell(c.x(), c.y()));
+  }
+  const LocalView::BuildStats& b = v.buildStats();
+  state.counters["tiles_filled_share"] = b.tiles_total > 0 ? double(b.tiles_filled) / double(b.tiles_total) : 1.0;
+  state.SetLabel(std::string(kWorlds[state.range(0)]) + (tp.incremental ? " incremental" : " rebuild"));
+}
+
 // Arguments: world, fast path, threads (the reference path is one thread).
 BENCHMARK(BM_InsertWorld)
     ->ArgsProduct({{0, 1, 2}, {0}, {1}})
@@ -291,6 +325,11 @@ BENCHMARK(BM_InsertWorld)
     ->ComputeStatistics("min", minOf);
 BENCHMARK(BM_LocalViewWorld)
     ->ArgsProduct({{0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minOf);
+BENCHMARK(BM_LocalViewUpdateWorld)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ComputeStatistics("min", minOf);

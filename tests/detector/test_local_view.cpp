@@ -1,9 +1,12 @@
 // LocalView on hand-built maps (voxels set directly): which floor, doorways, walls, ramps.
 #include "detector/local_view.hpp"
 
+#include "synthetic_scan.hpp"
+
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <Eigen/Dense>
 #include <functional>
@@ -540,6 +543,62 @@ TEST(LocalView, EmptyAreaAndEmptyMap) {
   EXPECT_FALSE(v.cell(0, 0)->known);
   EXPECT_FALSE(v.nodeValid({0, 0, 0}));
   EXPECT_FALSE(v.edgeTraversable({0, 0, 0}, {1, 0, 0}));
+}
+
+// The incremental build (the last build's columns the map did not change, the rest from
+// the tree) gives the very view a rebuild gives: scans of a room with tables and a
+// raised platform, the area moving with the robot, its level changing, and direct edits.
+TEST(LocalView, IncrementalBuildMatchesARebuild) {
+  for (const double res : {0.3, 0.35}) {
+    std::mt19937 rng(5);
+    std::vector<testing::Box> boxes = testing::boxRoom(24, 16, 2.7, 6, rng);
+    boxes.push_back({{-4, -3, 0}, {-1, 1, 0.9}});   // a platform to stand on (ref_z 0.9)
+    boxes.push_back({{3, 2, 0.7}, {4.5, 3, 0.75}});  // a table top
+    OccupancyMap m(params(res));
+    TerrainParams tp;
+    LocalView inc(tp);
+    tp.incremental = false;
+    LocalView full(tp);
+    long compared = 0;
+    for (int k = 0; k < 40; ++k) {
+      const double t = k / 39.0;
+      const Eigen::Vector3d at(-10 + 20 * t, -5 + 8 * t * t, 0.75);
+      Pose pose;
+      pose.position = at;
+      m.insertScan(testing::syntheticScan(boxes, pose, 180, 15.0));
+      if (k == 25) fill(m, {at.x() + 1.0, at.y(), 0.3}, {at.x() + 1.6, at.y() + 0.6, 0.6}, true);  // a direct edit
+      if (k % 3 == 2) continue;  // two scans between some builds
+      const double half = 6.0 + (k % 4);
+      const Rect area = rect(at.x() - half, at.y() - half + 0.1 * (k % 5), at.x() + half, at.y() + half);
+      const double ref = (k / 8) % 2 ? 0.9 : 0.0;  // the column's z extent changes with the level
+      const Eigen::Vector2d standing = at.head<2>();
+      inc.build(m, area, ref, standing);
+      full.build(m, area, ref, standing);
+      ASSERT_EQ(inc.nx(), full.nx());
+      ASSERT_EQ(inc.ny(), full.ny());
+      for (int iy = 0; iy < inc.ny(); ++iy)
+        for (int ix = 0; ix < inc.nx(); ++ix) {
+          const SurfaceCell &a = inc.at(ix, iy), &b = full.at(ix, iy);
+          ASSERT_EQ(a.known, b.known) << res << " " << k << " " << ix << "," << iy;
+          ASSERT_EQ(a.z, b.z);
+          ASSERT_EQ(a.slope_deg, b.slope_deg);
+          ASSERT_EQ(a.clearance, b.clearance);
+          ASSERT_EQ(a.traversable, b.traversable);
+          ASSERT_EQ(a.obstacle, b.obstacle);
+          ASSERT_EQ(a.inferred, b.inferred);
+          compared += a.known;
+        }
+    }
+    EXPECT_GT(compared, 10000);
+    // Both paths ran: rebuilds (first build, level changes, the edit) and incremental
+    // builds that left some tiles to the copy.
+    const LocalView::BuildStats& st = inc.buildStats();
+    EXPECT_GE(st.rebuilds, 3) << res;
+    EXPECT_GE(st.incremental, 10) << res;
+    EXPECT_LT(st.tiles_filled, st.tiles_total) << res;
+    EXPECT_GT(st.tiles_filled, 0) << res;
+    EXPECT_EQ(full.buildStats().incremental, 0);
+  }
 }
 
 }  // namespace

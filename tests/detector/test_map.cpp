@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -265,6 +266,46 @@ TEST(OccupancyMap, WrittenBinaryReadsBackEqual) {
 TEST(OccupancyMap, WriteToBadPathThrows) {
   OccupancyMap m(params(0.3));
   EXPECT_THROW(m.writeBinary("/nonexistent-dir/x/map.bt"), std::runtime_error);
+}
+
+// The map's log of changed columns: a scan lists the columns whose voxels changed state,
+// once each; a scan that changes nothing adds nothing; direct edits and the reference
+// insertion end what the log can tell.
+TEST(OccupancyMapChanges, TheLogListsChangedColumnsOnce) {
+  std::mt19937 rng(3);
+  const std::vector<testing::Box> boxes = testing::boxRoom(10, 8, 2.5, 0, rng);
+  OccupancyMap m(params(0.3));
+  Pose pose;
+  pose.position = {0, 0, 0.75};
+  const std::uint64_t r0 = m.revision();
+  m.insertScan(testing::syntheticScan(boxes, pose, 180, 15.0));
+  std::vector<std::uint32_t> c;
+  ASSERT_TRUE(m.changedColumnsSince(r0, c));
+  ASSERT_GT(c.size(), 100u);
+  std::vector<std::uint32_t> sorted = c;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // Every column with a known voxel is listed (all were unknown before).
+  const octomap::OcTree& t = m.tree();
+  for (auto it = t.begin_leafs(), e = t.end_leafs(); it != e; ++it) {
+    const std::uint32_t col = std::uint32_t(it.getKey()[0]) << 16 | it.getKey()[1];
+    ASSERT_TRUE(std::binary_search(sorted.begin(), sorted.end(), col));
+  }
+  // The same scan until the voxels clamp: then nothing changes state.
+  for (int i = 0; i < 12; ++i) m.insertScan(testing::syntheticScan(boxes, pose, 180, 15.0));
+  const std::uint64_t r1 = m.revision();
+  m.insertScan(testing::syntheticScan(boxes, pose, 180, 15.0));
+  EXPECT_EQ(m.revision(), r1);
+  c.clear();
+  EXPECT_TRUE(m.changedColumnsSince(r1, c));
+  EXPECT_TRUE(c.empty());
+  EXPECT_FALSE(m.changedColumnsSince(r1 + 1, c));  // not yet
+  m.tree();  // a direct edit may follow
+  EXPECT_FALSE(m.changedColumnsSince(r1, c));
+  const std::uint64_t r2 = m.revision();
+  EXPECT_TRUE(m.changedColumnsSince(r2, c));
+  m.insertScanReference(testing::syntheticScan(boxes, pose, 180, 15.0));
+  EXPECT_FALSE(m.changedColumnsSince(r2, c));
 }
 
 }  // namespace

@@ -397,6 +397,36 @@ TEST(Episode, ThreadCountDoesNotChangeTheRunsFiles) {
   }
 }
 
+// The local view built from the last build's unchanged columns (terrain.incremental, the
+// default) drives the very run a full rebuild every cycle drives.
+TEST(Episode, IncrementalViewDoesNotChangeTheRunsFiles) {
+  std::vector<std::string> dirs;
+  for (bool incremental : {true, false}) {
+    Config c = loadRunConfig("", "dsvp", {}, {});
+    c.episode.duration_s = 20.0;
+    c.episode.snapshot_every_s = 0.0;
+    c.terrain.incremental = incremental;
+    EpisodeOptions o;
+    o.detector = "dsvp";
+    o.seed = 5;
+    o.threads = 1;
+    o.out_dir = tempDir(std::string("view_") + (incremental ? "incremental" : "rebuild"));
+    const EpisodeSummary s = runExploration(room(), c, o);
+    ASSERT_NE(s.status, "error") << s.reason;
+    EXPECT_GT(s.stages.view_rebuilds + s.stages.view_incremental, 20);
+    if (incremental) {
+      EXPECT_GT(s.stages.view_incremental, s.stages.view_rebuilds);
+    } else {
+      EXPECT_EQ(s.stages.view_incremental, 0);
+    }
+    dirs.push_back(o.out_dir);
+  }
+  EXPECT_EQ(readFile(dirs[0] + "/trajectory.csv"), readFile(dirs[1] + "/trajectory.csv"));
+  EXPECT_EQ(readFile(dirs[0] + "/map.bt"), readFile(dirs[1] + "/map.bt"));
+  const std::string wa = readFile(dirs[0] + "/windows.csv"), wb = readFile(dirs[1] + "/windows.csv");
+  for (int col : {0, 1, 2, 3, 4, 5, 6, 7, 18}) EXPECT_EQ(column(wa, col), column(wb, col)) << "windows column " << col;
+}
+
 // Issue 17: a running run is recognisable by its summary.json (status `running`,
 // rewritten every 30 s of sim time), and SIGTERM ends it as `terminated`.
 class SummaryWatcher : public CircleDriver {
