@@ -5,7 +5,7 @@ add_library(explore_sim STATIC ${SIM_SOURCES})
 add_library(explore::sim ALIAS explore_sim)
 target_link_libraries(explore_sim
   PUBLIC explore::detector explore::planner
-  PRIVATE embree PkgConfig::BULLET PkgConfig::OSMESA assimp::assimp yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE embree PkgConfig::BULLET PkgConfig::OSMESA assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 target_include_directories(explore_sim SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(explore_sim PRIVATE EXPLORE_DEFAULT_ROOT="${PROJECT_SOURCE_DIR}")
 # The prism field's per-ray and per-prism loops vectorise only without errno from sqrt and

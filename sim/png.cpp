@@ -3,8 +3,29 @@
 
 #include "sim/checked_file.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 
+#include <zlib.h>
+
+namespace {
+// stb's own deflate costs 100-150 ms on a 1024 x 768 snapshot; zlib's fastest level
+// about 25 ms, and with no row filter (below) its files are also smaller. stb calls
+// this for the image data and frees the result with STBIW_FREE (free).
+unsigned char* zlibCompress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
+  uLongf len = compressBound(static_cast<uLong>(data_len));
+  auto* out = static_cast<unsigned char*>(std::malloc(len));
+  if (!out) return nullptr;
+  if (compress2(out, &len, data, static_cast<uLong>(data_len), Z_BEST_SPEED) != Z_OK) {
+    std::free(out);
+    return nullptr;
+  }
+  *out_len = static_cast<int>(len);
+  return out;
+}
+}  // namespace
+
+#define STBIW_ZLIB_COMPRESS zlibCompress
 #define STB_IMAGE_WRITE_STATIC
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb_image_write.h>
@@ -12,6 +33,13 @@
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_ONLY_PNG
 #include <stb_image.h>
+
+namespace {
+// Row filter 0 (none), set once before any thread writes: stb's per-row filter search
+// tries all five filters on every row, and the snapshots' flat colours gain nothing
+// from them at zlib's fastest level.
+[[maybe_unused]] const bool kPngFilterSet = (stbi_write_force_png_filter = 0, true);
+}  // namespace
 
 namespace explore {
 

@@ -11,7 +11,7 @@ EXPLORE_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev liboctomap-dev octomap-tools libembree-dev libbullet-dev
   libyaml-cpp-dev nlohmann-json3-dev libosmesa6-dev libnanoflann-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libassimp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libassimp-dev zlib1g-dev
   python3 python3-matplotlib python3-numpy ffmpeg
 )
 # Installed by tools/test only: the browser of the report.browser test (skipped without it).
