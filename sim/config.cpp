@@ -345,6 +345,7 @@ void validateConfig(const Config& c, const std::string& origin) {
     throw ConfigError(origin + ": key '" + key + "': must be one of " + list + ", got '" + v + "'");
   };
   oneOf("ada.stop_rule", c.ada.stop_rule, {"new_nodes", "window_nodes"});
+  oneOf("lidar.embree_isa", c.lidar.embree_isa, {"auto", "sse2", "sse4.2", "avx", "avx2", "avx512"});
   oneOf("ada.attempt_limit", c.ada.attempt_limit, {"loop_count", "cap"});
   oneOf("dsvp.keep", c.dsvp.keep, {"graph", "window"});
   oneOf("rrt.edge_check", c.rrt.edge_check, {"box", "view"});

@@ -177,7 +177,7 @@ class Episode {
         renderer_(renderer),
         recorder_(options.out_dir),
         background_(runThreads(options.threads) > 1),
-        scene_(world),  // upright cylinders as exact prisms: the fast path for forests
+        scene_(world, config.lidar.embree_isa),  // upright cylinders as exact prisms: the fast path for forests
         lidar_(scene_, config.lidar, deriveSeed(options.seed, kLidarSeedStream)),
         vehicle_(world.mesh, world.start, config.vehicle),
         map_(config.map),
@@ -185,6 +185,7 @@ class Episode {
         mapper_(runThreads(options.threads) > 1) {
     sum_.world = world.name;
     sum_.detector = options.detector;
+    sum_.lidar_isa = scene_.isa();
     sum_.seed = options.seed;
     sum_.duration_s = config.episode.duration_s;
     sum_.config_layers = options.config_layers;

@@ -69,6 +69,7 @@ struct EpisodeSummary {
   std::string world;
   std::string detector;
   std::uint64_t seed = 0;
+  std::string lidar_isa;  // the widest Embree kernels the run's LiDAR may use (lidar.embree_isa)
   double duration_s = 0;  // requested
   double sim_time_s = 0;
   double wall_time_s = 0;

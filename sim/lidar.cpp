@@ -26,6 +26,24 @@ void enableFlushToZero() {
   done = true;
 }
 
+// Embree's kernel sets, narrowest first. Embree runs the widest this CPU has unless its
+// max_isa caps it; a machine without the capped set would silently use a narrower one
+// (and trace other last bits), so that is an error instead.
+constexpr const char* kIsas[] = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+int cpuWidestIsa() {
+  __builtin_cpu_init();
+  // Embree's AVX-512 kernels (SKX) need F, DQ, CD, BW and VL; its AVX2 ones also FMA and BMI.
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+    return 4;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+      __builtin_cpu_supports("bmi2"))
+    return 3;
+  if (__builtin_cpu_supports("avx")) return 2;
+  if (__builtin_cpu_supports("sse4.2")) return 1;
+  return 0;
+}
+
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kPacket = 16;
 
@@ -35,6 +53,7 @@ struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   mutable PrismField prisms;  // mutable: a fan's binning scratch
+  std::string isa;            // the widest kernels Embree may use
   // Released here, so that a constructor that throws leaks nothing.
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -62,20 +81,37 @@ TriangleMesh withoutPrisms(const World& world, std::vector<UprightPrism>& prisms
 
 }  // namespace
 
-RayScene::RayScene(const World& world) {
+RayScene::RayScene(const World& world, const std::string& isa) {
   std::vector<UprightPrism> prisms;
   const TriangleMesh rest = withoutPrisms(world, prisms);
-  build(rest);
+  build(rest, isa);
   impl_->prisms = PrismField(prisms);
 }
 
-RayScene::RayScene(const TriangleMesh& mesh) { build(mesh); }
+RayScene::RayScene(const TriangleMesh& mesh, const std::string& isa) { build(mesh, isa); }
 
-void RayScene::build(const TriangleMesh& mesh) {
+const std::string& RayScene::isa() const { return impl_->isa; }
+
+void RayScene::build(const TriangleMesh& mesh, const std::string& isa) {
   impl_ = std::make_unique<Impl>();
   enableFlushToZero();
+  const int widest = cpuWidestIsa();
+  std::string config;  // empty: Embree's own choice, the widest
+  if (isa == "auto") {
+    impl_->isa = kIsas[widest];
+  } else {
+    const auto it = std::find(std::begin(kIsas), std::end(kIsas), isa);
+    if (it == std::end(kIsas))
+      throw std::runtime_error("lidar.embree_isa: unknown ISA '" + isa +
+                               "' (auto, sse2, sse4.2, avx, avx2 or avx512)");
+    if (it - std::begin(kIsas) > widest)
+      throw std::runtime_error("lidar.embree_isa: this CPU has no " + isa + " (its widest is " +
+                               kIsas[widest] + ")");
+    impl_->isa = isa;
+    config = "max_isa=" + isa;  // also caps the BVH builder's kernels: the same tree
+  }
   // The scene is built once and traced millions of times: high-quality BVH.
-  impl_->device = rtcNewDevice(nullptr);
+  impl_->device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!impl_->device)
     throw std::runtime_error("RayScene: cannot create Embree device (error " +
                              std::to_string(rtcGetDeviceError(nullptr)) + ")");

@@ -20,6 +20,11 @@ struct LidarParams {
   double min_range = 0.1;               // m
   double max_range = 130.0;             // m
   double noise_sigma = 0.008;           // m, Gaussian range noise (CMU environment)
+  // The widest SIMD kernels Embree may use: "auto" (the CPU's widest, Embree's own
+  // choice) or sse2, sse4.2, avx, avx2, avx512. Embree's kernels of different widths
+  // can return different last bits of a distance, and a run follows them: runs agree
+  // byte for byte across machines only at one ISA that all of them have.
+  std::string embree_isa = "auto";
 
   template <class V>
   void visit(V& v) {
@@ -32,6 +37,7 @@ struct LidarParams {
     v("min_range", min_range);
     v("max_range", max_range);
     v("noise_sigma", noise_sigma);
+    v("embree_isa", embree_isa);
   }
 };
 
@@ -40,8 +46,9 @@ struct LidarParams {
 // same distances (tests/sim/test_prism_field.cpp). Not thread-safe: fans reuse scratch.
 class RayScene {
  public:
-  explicit RayScene(const TriangleMesh& mesh);
-  explicit RayScene(const World& world);
+  // isa: LidarParams::embree_isa; one this CPU lacks is an error (std::runtime_error).
+  explicit RayScene(const TriangleMesh& mesh, const std::string& isa = "auto");
+  explicit RayScene(const World& world, const std::string& isa = "auto");
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
@@ -55,9 +62,11 @@ class RayScene {
   // Same, all rays from one origin (a LiDAR fan): the fast path for prisms.
   void castMany(const Eigen::Vector3f& origin, const Eigen::Vector3f* dirs, int n, float tnear,
                 float tfar, float* out) const;
+  // The widest kernels Embree may use here: the isa asked for, or for "auto" the CPU's.
+  const std::string& isa() const;
 
  private:
-  void build(const TriangleMesh& mesh);  // the Embree part
+  void build(const TriangleMesh& mesh, const std::string& isa);  // the Embree part
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -46,6 +46,7 @@ std::string summaryToJson(const EpisodeSummary& s) {
   j["world"] = s.world;
   j["detector"] = s.detector;
   j["seed"] = s.seed;
+  j["lidar_isa"] = s.lidar_isa;
   j["duration_s"] = rounded(s.duration_s, 3);
   j["sim_time_s"] = rounded(s.sim_time_s, 3);
   j["wall_time_s"] = rounded(s.wall_time_s, 3);

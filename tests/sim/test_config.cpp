@@ -136,6 +136,14 @@ TEST(Config, PlannerAndSafetyChoicesRangeChecked) {
   EXPECT_EQ(errorOf("planner:\n  frontier_check: body\nsafety:\n  view_cell_extent: 0.5\n"), "");
 }
 
+TEST(Config, EmbreeIsaChecked) {
+  const std::string e = errorOf("lidar:\n  embree_isa: avx3\n");
+  EXPECT_NE(e.find("lidar.embree_isa"), std::string::npos) << e;
+  EXPECT_NE(e.find("auto, sse2, sse4.2, avx, avx2, avx512"), std::string::npos) << e;
+  EXPECT_EQ(errorOf("lidar:\n  embree_isa: sse2\n"), "");
+  EXPECT_EQ(Config{}.lidar.embree_isa, "auto");
+}
+
 TEST(Config, SetAssignment) {
   Config c;
   applyConfigSet(c, "ada.tau=80");

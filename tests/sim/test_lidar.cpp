@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 #include <random>
 
 namespace explore {
@@ -44,6 +47,48 @@ TEST(RayScene, WallOneMetreAway) {
   // Beyond tfar or pointing away: a miss.
   EXPECT_TRUE(std::isinf(scene.cast({0, 0, 0}, {1, 0, 0}, 0.0f, 0.5f)));
   EXPECT_TRUE(std::isinf(scene.cast({0, 0, 0}, {-1, 0, 0}, 0.0f, 100.0f)));
+}
+
+// lidar.embree_isa: every kernel set this CPU has reads the wall at 1 m, packets included;
+// one it lacks, or an unknown name, is an error naming the key.
+TEST(RayScene, EveryIsaTheCpuHasReadsTheWallAt1m) {
+  const RayScene automatic(wallAt1m());
+  const std::vector<std::string> isas = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+  bool past_widest = false;
+  for (const std::string& isa : isas) {
+    SCOPED_TRACE(isa);
+    try {
+      const RayScene scene(wallAt1m(), isa);
+      EXPECT_FALSE(past_widest) << "a narrower ISA was refused before";
+      EXPECT_EQ(scene.isa(), isa);
+      EXPECT_FLOAT_EQ(scene.cast({0, 0, 0}, {1, 0, 0}, 0.0f, 100.0f), 1.0f);
+      std::vector<Eigen::Vector3f> dirs;
+      for (int i = 0; i < 40; ++i) dirs.push_back(Eigen::Vector3f(1.0f, 0.02f * (i - 20), 0.01f * i).normalized());
+      std::vector<float> out(dirs.size());
+      scene.castMany(Eigen::Vector3f::Zero(), dirs.data(), int(dirs.size()), 0.0f, 100.0f, out.data());
+      for (std::size_t i = 0; i < dirs.size(); ++i) EXPECT_NEAR(out[i] * dirs[i].x(), 1.0f, 1e-5f) << i;
+    } catch (const std::runtime_error& e) {
+      past_widest = true;
+      EXPECT_NE(std::string(e.what()).find("lidar.embree_isa: this CPU has no " + isa), std::string::npos) << e.what();
+    }
+  }
+  // auto is the widest that was accepted.
+  std::string widest;
+  for (const std::string& isa : isas) {
+    try {
+      RayScene scene(wallAt1m(), isa);
+      widest = isa;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  EXPECT_EQ(automatic.isa(), widest);
+  EXPECT_FALSE(widest.empty()) << "every x86-64 CPU has sse2";
+  try {
+    RayScene scene(wallAt1m(), "avx3");
+    ADD_FAILURE() << "an unknown ISA was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("lidar.embree_isa: unknown ISA 'avx3'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Lidar, WallOneMetreReadsOneMetre) {
