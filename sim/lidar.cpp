@@ -106,7 +106,8 @@ void RayScene::build(const TriangleMesh& mesh, const std::string& isa) {
                                "' (auto, sse2, sse4.2, avx, avx2 or avx512)");
     if (it - std::begin(kIsas) > widest)
       throw std::runtime_error("lidar.embree_isa: this CPU has no " + isa + " (its widest is " +
-                               kIsas[widest] + ")");
+                               kIsas[widest] + "); set lidar.embree_isa to " + kIsas[widest] +
+                               " or auto (its runs then differ from those of " + isa + " machines)");
     impl_->isa = isa;
     config = "max_isa=" + isa;  // also caps the BVH builder's kernels: the same tree
   }

@@ -23,8 +23,10 @@ struct LidarParams {
   // The widest SIMD kernels Embree may use: "auto" (the CPU's widest, Embree's own
   // choice) or sse2, sse4.2, avx, avx2, avx512. Embree's kernels of different widths
   // can return different last bits of a distance, and a run follows them: runs agree
-  // byte for byte across machines only at one ISA that all of them have.
-  std::string embree_isa = "auto";
+  // byte for byte across machines only at one ISA that all of them have. avx2: the
+  // widest of nearly every x86-64 machine since 2015 (and of the machines the README's
+  // earlier figures were measured on); AVX-512 machines then trace as AVX2 ones do.
+  std::string embree_isa = "avx2";
 
   template <class V>
   void visit(V& v) {
@@ -46,7 +48,8 @@ struct LidarParams {
 // same distances (tests/sim/test_prism_field.cpp). Not thread-safe: fans reuse scratch.
 class RayScene {
  public:
-  // isa: LidarParams::embree_isa; one this CPU lacks is an error (std::runtime_error).
+  // isa: LidarParams::embree_isa (a run passes its own; "auto" here, for the analytic
+  // tests, which hold at every ISA); one this CPU lacks is an error (std::runtime_error).
   explicit RayScene(const TriangleMesh& mesh, const std::string& isa = "auto");
   explicit RayScene(const World& world, const std::string& isa = "auto");
   ~RayScene();

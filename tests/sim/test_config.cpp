@@ -141,7 +141,7 @@ TEST(Config, EmbreeIsaChecked) {
   EXPECT_NE(e.find("lidar.embree_isa"), std::string::npos) << e;
   EXPECT_NE(e.find("auto, sse2, sse4.2, avx, avx2, avx512"), std::string::npos) << e;
   EXPECT_EQ(errorOf("lidar:\n  embree_isa: sse2\n"), "");
-  EXPECT_EQ(Config{}.lidar.embree_isa, "auto");
+  EXPECT_EQ(Config{}.lidar.embree_isa, "avx2");
 }
 
 TEST(Config, SetAssignment) {
