@@ -336,16 +336,18 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("gain.min_effective_gain", c.gain.min_effective_gain);
   positive("ada.tau", c.ada.tau);
   positive("ada.attempt_cap", c.ada.attempt_cap);
-  auto oneOf = [&](const char* key, const std::string& v, std::initializer_list<const char*> allowed) {
+  auto oneOf = [&](const char* key, const std::string& v, const std::vector<std::string>& allowed) {
     std::string list;
-    for (const char* a : allowed) {
+    for (const std::string& a : allowed) {
       if (v == a) return;
-      list += std::string(list.empty() ? "" : ", ") + a;
+      list += (list.empty() ? "" : ", ") + a;
     }
     throw ConfigError(origin + ": key '" + key + "': must be one of " + list + ", got '" + v + "'");
   };
   oneOf("ada.stop_rule", c.ada.stop_rule, {"new_nodes", "window_nodes"});
-  oneOf("lidar.embree_isa", c.lidar.embree_isa, {"auto", "sse2", "sse4.2", "avx", "avx2", "avx512"});
+  std::vector<std::string> isas = {"auto"};
+  isas.insert(isas.end(), embreeIsas().begin(), embreeIsas().end());
+  oneOf("lidar.embree_isa", c.lidar.embree_isa, isas);
   oneOf("ada.attempt_limit", c.ada.attempt_limit, {"loop_count", "cap"});
   oneOf("dsvp.keep", c.dsvp.keep, {"graph", "window"});
   oneOf("rrt.edge_check", c.rrt.edge_check, {"box", "view"});

@@ -29,8 +29,7 @@ void enableFlushToZero() {
 // Embree's kernel sets, narrowest first. Embree runs the widest this CPU has unless its
 // max_isa caps it; a machine without the capped set would silently use a narrower one
 // (and trace other last bits), so that is an error instead.
-constexpr const char* kIsas[] = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
-int cpuWidestIsa() {
+int cpuWidestIsa() {  // index into embreeIsas()
   __builtin_cpu_init();
   // Embree's AVX-512 kernels (SKX) need F, DQ, CD, BW and VL; its AVX2 ones also FMA and BMI.
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
@@ -92,21 +91,33 @@ RayScene::RayScene(const TriangleMesh& mesh, const std::string& isa) { build(mes
 
 const std::string& RayScene::isa() const { return impl_->isa; }
 
+const std::vector<std::string>& embreeIsas() {
+  static const std::vector<std::string> isas = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+  return isas;
+}
+
+std::string embreeIsaList() {
+  std::string s = "auto";
+  const std::vector<std::string>& isas = embreeIsas();
+  for (std::size_t i = 0; i < isas.size(); ++i) s += (i + 1 == isas.size() ? " or " : ", ") + isas[i];
+  return s;
+}
+
 void RayScene::build(const TriangleMesh& mesh, const std::string& isa) {
   impl_ = std::make_unique<Impl>();
   enableFlushToZero();
   const int widest = cpuWidestIsa();
   std::string config;  // empty: Embree's own choice, the widest
+  const std::vector<std::string>& isas = embreeIsas();
   if (isa == "auto") {
-    impl_->isa = kIsas[widest];
+    impl_->isa = isas[widest];
   } else {
-    const auto it = std::find(std::begin(kIsas), std::end(kIsas), isa);
-    if (it == std::end(kIsas))
-      throw std::runtime_error("lidar.embree_isa: unknown ISA '" + isa +
-                               "' (auto, sse2, sse4.2, avx, avx2 or avx512)");
-    if (it - std::begin(kIsas) > widest)
-      throw std::runtime_error("lidar.embree_isa: this CPU has no " + isa + " (its widest is " +
-                               kIsas[widest] + "); set lidar.embree_isa to " + kIsas[widest] +
+    const auto it = std::find(isas.begin(), isas.end(), isa);
+    if (it == isas.end())
+      throw std::runtime_error("lidar.embree_isa: unknown ISA '" + isa + "' (" + embreeIsaList() + ")");
+    if (it - isas.begin() > widest)
+      throw std::runtime_error("lidar.embree_isa: this CPU has no " + isa + " (its widest is " + isas[widest] +
+                               "); set lidar.embree_isa to " + isas[widest] +
                                " or auto (its runs then differ from those of " + isa + " machines)");
     impl_->isa = isa;
     config = "max_isa=" + isa;  // also caps the BVH builder's kernels: the same tree

@@ -53,13 +53,14 @@ TEST(RayScene, WallOneMetreAway) {
 // one it lacks, or an unknown name, is an error naming the key.
 TEST(RayScene, EveryIsaTheCpuHasReadsTheWallAt1m) {
   const RayScene automatic(wallAt1m());
-  const std::vector<std::string> isas = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
   bool past_widest = false;
-  for (const std::string& isa : isas) {
+  std::string widest;  // the widest accepted
+  for (const std::string& isa : embreeIsas()) {
     SCOPED_TRACE(isa);
     try {
       const RayScene scene(wallAt1m(), isa);
       EXPECT_FALSE(past_widest) << "a narrower ISA was refused before";
+      widest = isa;
       EXPECT_EQ(scene.isa(), isa);
       EXPECT_FLOAT_EQ(scene.cast({0, 0, 0}, {1, 0, 0}, 0.0f, 100.0f), 1.0f);
       std::vector<Eigen::Vector3f> dirs;
@@ -73,21 +74,16 @@ TEST(RayScene, EveryIsaTheCpuHasReadsTheWallAt1m) {
     }
   }
   // auto is the widest that was accepted.
-  std::string widest;
-  for (const std::string& isa : isas) {
-    try {
-      RayScene scene(wallAt1m(), isa);
-      widest = isa;
-    } catch (const std::runtime_error&) {
-    }
-  }
   EXPECT_EQ(automatic.isa(), widest);
   EXPECT_FALSE(widest.empty()) << "every x86-64 CPU has sse2";
   try {
     RayScene scene(wallAt1m(), "avx3");
     ADD_FAILURE() << "an unknown ISA was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("lidar.embree_isa: unknown ISA 'avx3'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lidar.embree_isa: unknown ISA 'avx3' (" + embreeIsaList() + ")"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(embreeIsaList(), "auto, sse2, sse4.2, avx, avx2 or avx512");
   }
 }
 
