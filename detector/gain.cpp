@@ -15,7 +15,14 @@ namespace explore {
 namespace {
 
 constexpr double kEps = 1e-9;  // tolerance on the radius and band tests (ties at exact boundaries)
-constexpr std::uint8_t kUnknown = 0, kFree = 1, kOccupied = 2;
+// kHitFree: free, but it held a hit (GainParams::hits_occlude): blocks the gain's lines
+// of sight (>= kOccupied) and is free for every other query.
+constexpr std::uint8_t kUnknown = 0, kFree = 1, kOccupied = 2, kHitFree = 3;
+
+// The hit record the gain's lines of sight also stop at (null: none, or off).
+const octomap::OcTree* hitTree(const OccupancyMap& map, const GainParams& params) {
+  return params.hits_occlude ? map.hits() : nullptr;
+}
 
 // Exact comparison of the next boundary crossings along axes i and j:
 // crossing k of an axis with |d| = a happens at t = (2k+1) / (2a).
@@ -84,6 +91,8 @@ long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const 
     const octomap::OcTreeNode* n = tree.search(k);
     return n != nullptr && tree.isNodeOccupied(n);
   };
+  const octomap::OcTree* hits = hitTree(map, params);
+  auto blocks = [&](const octomap::OcTreeKey& k) { return occupied(k) || (hits && hits->search(k) != nullptr); };
   if (occupied(c)) return 0;  // every line starts in the node's voxel
   const Eigen::Vector3d cc(tree.keyToCoord(c[0]), tree.keyToCoord(c[1]), tree.keyToCoord(c[2]));
   const int rxy = static_cast<int>(std::ceil(params.radius / res)) + 1;
@@ -107,7 +116,7 @@ long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const 
           octomap::OcTreeKey kv(static_cast<octomap::key_type>(c[0] + v.x()),
                                 static_cast<octomap::key_type>(c[1] + v.y()),
                                 static_cast<octomap::key_type>(c[2] + v.z()));
-          if (occupied(kv)) {
+          if (blocks(kv)) {
             visible = false;
             break;
           }
@@ -141,6 +150,7 @@ struct GainEvaluator::Cache {
   // Dense grid over the prepared box (key space), filled chunk by chunk.
   static constexpr int CX = 8, CY = 8, CZ = 2;
   const octomap::OcTree* tree = nullptr;
+  const octomap::OcTree* hits = nullptr;  // hitTree() at prepare(), or null
   std::array<int, 3> kmin{0, 0, 0};
   int nx = 0, ny = 0, nz = 0;
   int ncx = 0, ncy = 0, ncz = 0;
@@ -200,6 +210,34 @@ struct GainEvaluator::Cache {
     const std::array<int, 3> glo = {kmin[0] + lo[0], kmin[1] + lo[1], kmin[2] + lo[2]};
     const std::array<int, 3> ghi = {kmin[0] + hi[0], kmin[1] + hi[1], kmin[2] + hi[2]};
     fillRec(root, {0, 0, 0}, 1 << tree->getTreeDepth(), glo, ghi);
+    if (hits != nullptr && hits->getRoot() != nullptr)
+      hitRec(hits->getRoot(), {0, 0, 0}, 1 << hits->getTreeDepth(), glo, ghi);
+  }
+
+  // The hit record over the box: free cells that held a hit become kHitFree.
+  void hitRec(const octomap::OcTreeNode* n, const std::array<int, 3>& corner, int size, const std::array<int, 3>& glo,
+              const std::array<int, 3>& ghi) {
+    for (int a = 0; a < 3; ++a)
+      if (corner[a] > ghi[a] || corner[a] + size - 1 < glo[a]) return;
+    if (!hits->nodeHasChildren(n)) {
+      const int ax = std::max(glo[0], corner[0]) - kmin[0], bx = std::min(ghi[0], corner[0] + size - 1) - kmin[0];
+      const int ay = std::max(glo[1], corner[1]) - kmin[1], by = std::min(ghi[1], corner[1] + size - 1) - kmin[1];
+      const int az = std::max(glo[2], corner[2]) - kmin[2], bz = std::min(ghi[2], corner[2] + size - 1) - kmin[2];
+      for (int z = az; z <= bz; ++z)
+        for (int y = ay; y <= by; ++y)
+          for (int x = ax; x <= bx; ++x) {
+            std::uint8_t& c = cells[static_cast<std::size_t>((z * ny + y) * nx + x)];
+            if (c == kFree) c = kHitFree;
+          }
+      return;
+    }
+    const int half = size / 2;
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!hits->nodeChildExists(n, i)) continue;
+      const std::array<int, 3> c = {corner[0] + int(i & 1u) * half, corner[1] + int((i >> 1) & 1u) * half,
+                                    corner[2] + int((i >> 2) & 1u) * half};
+      hitRec(hits->getNodeChild(n, i), c, half, glo, ghi);
+    }
   }
 
   void fillRec(const octomap::OcTreeNode* n, const std::array<int, 3>& corner, int size,
@@ -316,7 +354,7 @@ struct GainEvaluator::Cache {
       if (w && !w->contains(cc + targets[i].d.cast<double>() * table_res)) continue;
       bool visible = true;
       for (std::uint32_t r = t.ray_begin; r < t.ray_end; ++r)
-        if (base[lin_ray[r]] == kOccupied) {
+        if (base[lin_ray[r]] >= kOccupied) {  // occupied, or free after a hit
           visible = false;
           break;
         }
@@ -326,14 +364,16 @@ struct GainEvaluator::Cache {
   }
 
   // Same count as the dense path, straight on the octree (nodes outside the box).
-  long countOnTree(const octomap::OcTree& t, const octomap::OcTreeKey& c, const GainWindow* w,
-                   const Eigen::Vector3d& cc) const {
-    auto state = [&t, &c](const Eigen::Vector3i& d) {
+  long countOnTree(const octomap::OcTree& t, const octomap::OcTree* h, const octomap::OcTreeKey& c,
+                   const GainWindow* w, const Eigen::Vector3d& cc) const {
+    auto state = [&t, h, &c](const Eigen::Vector3i& d) {
       const octomap::OcTreeKey k(static_cast<octomap::key_type>(c[0] + d.x()),
                                  static_cast<octomap::key_type>(c[1] + d.y()),
                                  static_cast<octomap::key_type>(c[2] + d.z()));
       const octomap::OcTreeNode* n = t.search(k);
-      return n == nullptr ? kUnknown : (t.isNodeOccupied(n) ? kOccupied : kFree);
+      if (n == nullptr) return kUnknown;
+      if (t.isNodeOccupied(n)) return kOccupied;
+      return h != nullptr && h->search(k) != nullptr ? kHitFree : kFree;
     };
     if (state(Eigen::Vector3i::Zero()) == kOccupied) return 0;
     long count = 0;
@@ -342,7 +382,7 @@ struct GainEvaluator::Cache {
       if (state(tg.d) != kUnknown) continue;
       bool visible = true;
       for (std::uint32_t r = tg.ray_begin; r < tg.ray_end; ++r)
-        if (state(ray_cells[r]) == kOccupied) {
+        if (state(ray_cells[r]) >= kOccupied) {
           visible = false;
           break;
         }
@@ -382,6 +422,7 @@ void GainEvaluator::prepare(const OccupancyMap& map, const Eigen::Vector3d& box_
   const int hx = std::min(65535, int(hi[0]) + gx), hy = std::min(65535, int(hi[1]) + gx),
             hz = std::min(65535, int(hi[2]) + gz);
   c.tree = &tree;
+  c.hits = hitTree(map, params_);
   c.kmin = {lx, ly, lz};
   c.nx = hx - lx + 1;
   c.ny = hy - ly + 1;
@@ -420,11 +461,12 @@ long GainEvaluator::countVisibleUnknown(const OccupancyMap& map, const Eigen::Ve
     return 0;
   const GainWindow* w = params_.clip_to_window && window_ ? &*window_ : nullptr;
   const Eigen::Vector3d cc(tree.keyToCoord(k[0]), tree.keyToCoord(k[1]), tree.keyToCoord(k[2]));
-  if (c.tree == &tree) {
+  // The cache holds the hit record of its prepare() (none before the first scan).
+  if (c.tree == &tree && c.hits == hitTree(map, params_)) {
     const Eigen::Vector3i l(k[0] - c.kmin[0], k[1] - c.kmin[1], k[2] - c.kmin[2]);
     if (c.ensure(l)) return c.countDense(l, w, cc);
   }
-  return c.countOnTree(tree, k, w, cc);
+  return c.countOnTree(tree, hitTree(map, params_), k, w, cc);
 }
 
 double GainEvaluator::gain(const OccupancyMap& map, const Eigen::Vector3d& node) const {
@@ -440,7 +482,7 @@ CellState GainEvaluator::state(const OccupancyMap& map, const Eigen::Vector3d& p
   // As OcTree::search(double x, double y, double z): the key from the double coordinates.
   if (!tree.coordToKeyChecked(p.x(), p.y(), p.z(), k)) return CellState::Unknown;
   const std::uint8_t s = cache_->stateOf(tree, k);
-  return s == kUnknown ? CellState::Unknown : (s == kOccupied ? CellState::Occupied : CellState::Free);
+  return s == kUnknown ? CellState::Unknown : (s == kOccupied ? CellState::Occupied : CellState::Free);  // kHitFree: free
 }
 
 namespace {
@@ -502,7 +544,10 @@ bool GainEvaluator::lineOfSight(const OccupancyMap& map, const Eigen::Vector3d& 
 bool GainEvaluator::lineFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   Cache& c = *cache_;
   const octomap::OcTree& tree = map.tree();
-  return walkSegment(tree, a, b, false, [&](const octomap::OcTreeKey& k) { return c.stateOf(tree, k) != kFree; });
+  return walkSegment(tree, a, b, false, [&](const octomap::OcTreeKey& k) {
+    const std::uint8_t s = c.stateOf(tree, k);
+    return s != kFree && s != kHitFree;
+  });
 }
 
 bool GainEvaluator::boxSweepFree(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

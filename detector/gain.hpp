@@ -6,7 +6,8 @@
 //   |centre(v) - c| <= radius (3D distance, as DSVP's `dir.dot(dir) > rangeSq` test),
 //   |centre(v).z - c.z| <= z_band (DSVP's kRangeZMinus/kRangeZPlus band),
 //   v unknown (no octree node),
-//   v visible from c: no occupied voxel on the segment c -> centre(v), the
+//   v visible from c: no occupied voxel (with hits_occlude: nor one that held a hit)
+//   on the segment c -> centre(v), the
 //   voxel of c included and v itself excluded. The segment's voxels are its
 //   "supercover" (every voxel whose closed cube the segment touches; at exact
 //   edge/corner crossings all touching voxels count, so diagonal gaps in walls
@@ -43,6 +44,13 @@ struct GainParams {
   double vertical_fov_deg = 30.0;
   // Clip the counted voxels to the detector's window (DSVP's gain loop bounds).
   bool clip_to_window = true;
+  // Our option, both detectors alike: a voxel that ever held a LiDAR hit blocks the
+  // line of sight too, even when the map voted it free since (OccupancyMap::hits; the
+  // run records them when this is on). At 0.3-0.35 m a wall voxel that is more air
+  // than wall is voted free by the rays passing beside the wall, and through it the
+  // gain counts voxels no viewpoint observes (inside parked cars, beyond the garage's
+  // parapets, inside its ramps). false: only occupied voxels block, as DSVP.
+  bool hits_occlude = false;
 
   template <class V>
   void visit(V& v) {
@@ -52,6 +60,7 @@ struct GainParams {
     v("fov_rule", fov_rule);
     v("vertical_fov_deg", vertical_fov_deg);
     v("clip_to_window", clip_to_window);
+    v("hits_occlude", hits_occlude);
   }
 };
 

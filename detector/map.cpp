@@ -64,6 +64,20 @@ void OccupancyMap::insertScan(const Scan& scan) {
     insertScanFast(scan);
   else
     insertScanReference(scan);
+  if (params_.record_hits) recordHits(scan);
+}
+
+void OccupancyMap::recordHits(const Scan& scan) {
+  if (!hits_) hits_ = std::make_unique<octomap::OcTree>(tree_->getResolution());
+  const double r2 = params_.max_range * params_.max_range;
+  const Eigen::Vector3d o = scan.origin();
+  for (const ScanRay& r : scan.rays) {
+    if (!r.hit || (r.p_world.cast<double>() - o).squaredNorm() > r2) continue;
+    octomap::OcTreeKey k;
+    if (!hits_->coordToKeyChecked(octomap::point3d(r.p_world.x(), r.p_world.y(), r.p_world.z()), k)) continue;
+    if (hits_->search(k) != nullptr) continue;
+    hits_->setNodeValue(k, 1.0f, false);  // one value: full octants prune into one node
+  }
 }
 
 void OccupancyMap::insertScanReference(const Scan& scan) {

@@ -26,6 +26,9 @@ struct MapParams {
   double clamp_max = 0.97;      // OctoMap default clamping, as DSVP
   double max_range = 15.0;      // m; CMU/DSVP mapping range: farther rays only clear
   bool fast_insert = true;      // flat key-set insertion (same tree as insertPointCloud)
+  // Keep the voxels that ever held a LiDAR hit within max_range (OccupancyMap::hits),
+  // for GainParams::hits_occlude (a run sets it from there; not a config key).
+  bool record_hits = false;
 
   template <class V>
   void visit(V& v) {
@@ -87,6 +90,10 @@ class OccupancyMap {
   bool changedColumnsSince(std::uint64_t since, std::vector<std::uint32_t>& out) const;
   // Writes a binary OctoMap file (.bt), readable by octovis and octomap-tools.
   void writeBinary(const std::string& path) const;
+  // The voxels that ever held a hit (MapParams::record_hits): a node of this tree marks
+  // its extent. Null while none is recorded. A wall voxel that is more air than wall is
+  // voted free by the rays passing beside the wall, but it held the wall's hits.
+  const octomap::OcTree* hits() const { return hits_.get(); }
 
  private:
   struct Scratch;  // fast-insertion buffers, reused across scans
@@ -94,6 +101,8 @@ class OccupancyMap {
   std::unique_ptr<octomap::OcTree> tree_;
   std::unique_ptr<Scratch> scratch_;
   std::unique_ptr<TaskPool> pool_;  // null: one thread
+  std::unique_ptr<octomap::OcTree> hits_;  // see hits()
+  void recordHits(const Scan& scan);
   std::uint64_t instance_;
   std::vector<std::uint32_t> log_;  // changed columns, in order; log_[0] is revision log_start_
   std::uint64_t log_start_ = 0;

@@ -180,7 +180,11 @@ class Episode {
         scene_(world, config.lidar.embree_isa),  // upright cylinders as exact prisms: the fast path for forests
         lidar_(scene_, config.lidar, deriveSeed(options.seed, kLidarSeedStream)),
         vehicle_(world.mesh, world.start, config.vehicle),
-        map_(config.map),
+        map_([&config] {
+          MapParams m = config.map;
+          m.record_hits = config.gain.hits_occlude;
+          return m;
+        }()),
         scoring_(world, config),
         mapper_(runThreads(options.threads) > 1) {
     sum_.world = world.name;

@@ -275,6 +275,106 @@ TEST(GainEvaluator, EqualsReferenceOnRandomMaps) {
   EXPECT_GT(nonzero, 100);  // the comparison is not trivially 0 == 0
 }
 
+// Records a hit in each voxel of `points` (a scan whose rays start in the voxel they end
+// in: nothing else is touched) and then sets those voxels free, as the rays passing
+// beside a thin wall vote its voxels free after they held its hits.
+void hitThenFree(OccupancyMap& map, const std::vector<Eigen::Vector3d>& points) {
+  for (const Eigen::Vector3d& p : points) {
+    Scan s;
+    s.sensor_pose.position = p + Eigen::Vector3d(0.001, 0.001, 0.001);
+    ScanRay r;
+    r.hit = true;
+    r.p_world = p.cast<float>();
+    r.range = 0.002f;
+    s.rays.push_back(r);
+    map.insertScan(s);
+    setVoxel(map, p, false);
+  }
+  map.tree().updateInnerOccupancy();
+}
+
+MapParams recording(double res) {
+  MapParams m = mapParams(res);
+  m.record_hits = true;
+  return m;
+}
+
+// gain.hits_occlude: a free voxel that held a hit hides what lies behind it, like an
+// occupied one; off, the gain sees through it (as DSVP). Every other query reads it free.
+TEST(ReferenceGain, AWallThatHeldHitsHidesTheFarSideWhenHitsOcclude) {
+  OccupancyMap map(recording(0.25));
+  std::vector<Eigen::Vector3d> wall;  // the voxel plane x in [0.5, 0.75), as WallHidesTheFarSide
+  for (double y = -3; y < 3; y += 0.25)
+    for (double z = -1; z < 2; z += 0.25) wall.emplace_back(0.6, y + 0.1, z + 0.1);
+  hitThenFree(map, wall);
+  ASSERT_NE(map.hits(), nullptr);
+  const Eigen::Vector3d node(0.1, 0.1, 0.6);
+  long n_near = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -9; dy <= 9; ++dy)
+      for (int dx = -9; dx <= 1; ++dx)
+        if ((dx * dx + dy * dy + dz * dz) * 0.0625 <= 4.0 + 1e-9) ++n_near;
+  GainParams p = params();
+  EXPECT_GT(referenceCount(map, node, p), n_near);  // seen through the free wall
+  p.hits_occlude = true;
+  EXPECT_EQ(referenceCount(map, node, p), n_near);
+  GainEvaluator fast(p), plain(p);
+  fast.prepare(map, {-2, -2, 0}, {2, 2, 1});
+  EXPECT_EQ(fast.countVisibleUnknown(map, node), n_near);
+  EXPECT_EQ(plain.countVisibleUnknown(map, node), n_near);  // octree path
+  // The wall's voxels are free for the state, line-of-sight and line-free queries.
+  for (const Eigen::Vector3d& w : {wall[0], wall[100]}) {
+    EXPECT_EQ(fast.state(map, w), CellState::Free);
+    EXPECT_EQ(fast.state(map, w), map.state(w));
+  }
+  // A line through the wall, its other voxels free: line of sight and free (the box
+  // sweep of the edge check reads the map as DSVP's does).
+  const Eigen::Vector3d a(0.375, 0.125, 0.625), b(0.875, 0.125, 0.625);
+  setVoxel(map, a, false);
+  setVoxel(map, b, false);
+  setVoxel(map, {1.125, 0.125, 0.625}, false);
+  fast.prepare(map, {-2, -2, 0}, {2, 2, 1});
+  EXPECT_TRUE(map.lineOfSight(a, b));
+  EXPECT_TRUE(fast.lineOfSight(map, a, b));
+  EXPECT_TRUE(fast.lineFree(map, a, b));
+  EXPECT_TRUE(plain.lineFree(map, a, b));
+}
+
+TEST(GainEvaluator, EqualsReferenceOnRandomMapsWhenHitsOcclude) {
+  std::mt19937 rng(7);
+  int checked = 0, differs = 0;
+  for (int m = 0; m < 3; ++m) {
+    const double res = m == 1 ? 0.35 : 0.3;
+    OccupancyMap map(recording(res));
+    randomMap(map, rng, 0.02, 0.4);
+    // Hits in a random tenth of the voxels, then voted free.
+    std::vector<Eigen::Vector3d> hit;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (double z = -0.6; z < 2.4; z += res)
+      for (double y = -6; y < 6; y += res)
+        for (double x = -6; x < 6; x += res)
+          if (u(rng) < 0.1) hit.emplace_back(x + 0.01, y + 0.01, z + 0.01);
+    hitThenFree(map, hit);
+    GainParams p;
+    p.radius = 3.0;
+    p.hits_occlude = true;
+    GainParams off = p;
+    off.hits_occlude = false;
+    GainEvaluator fast(p);
+    fast.prepare(map, {-4, -4, -0.5}, {3, 3, 2.0});
+    std::uniform_real_distribution<double> ux(-6, 6), uz(-0.5, 2.3);
+    for (int i = 0; i < 30; ++i) {
+      const Eigen::Vector3d node(ux(rng), ux(rng), uz(rng));
+      const long ref = referenceCount(map, node, p);
+      ASSERT_EQ(fast.countVisibleUnknown(map, node), ref) << "map " << m << " node " << node.transpose();
+      differs += ref != referenceCount(map, node, off);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 90);
+  EXPECT_GT(differs, 30);  // the hits change most counts: the comparison is not of equal maps
+}
+
 TEST(GainEvaluator, RePrepareSeesMapChanges) {
   OccupancyMap map(mapParams());
   GainParams p = params();

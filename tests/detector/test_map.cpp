@@ -189,6 +189,39 @@ TEST(OccupancyMap, HitsBeyondMaxRangeOnlyClear) {
   }
 }
 
+// MapParams::record_hits (for gain.hits_occlude): the voxel of every hit within
+// max_range is recorded, whatever the map votes it since; farther hits are not.
+TEST(OccupancyMap, RecordsTheVoxelsThatHeldHitsWithinMaxRange) {
+  for (bool fast : {false, true}) {
+    MapParams p = params(0.3);
+    p.fast_insert = fast;
+    EXPECT_EQ(OccupancyMap(p).hits(), nullptr);
+    OccupancyMap off(p);
+    p.record_hits = true;
+    OccupancyMap m(p);
+    Pose pose;
+    pose.position = {0, 0, 0.75};
+    const std::vector<Box> walls = {{{5, -50, -50}, {6, 50, 50}}, {{-21, -50, -50}, {-20, 50, 50}}};
+    const Scan s = syntheticScan(walls, pose);
+    m.insertScan(s);
+    off.insertScan(s);
+    EXPECT_EQ(off.hits(), nullptr);
+    ASSERT_NE(m.hits(), nullptr);
+    int near = 0;
+    for (const ScanRay& r : s.rays) {
+      if (!r.hit) continue;
+      const bool in_range = r.range <= 15.0f;
+      EXPECT_EQ(m.hits()->search(double(r.p_world.x()), double(r.p_world.y()), double(r.p_world.z())) != nullptr,
+                in_range);
+      near += in_range;
+      // The map is the same as without the record.
+      EXPECT_EQ(m.state(r.p_world.cast<double>()), off.state(r.p_world.cast<double>()));
+    }
+    EXPECT_GT(near, 1000);
+    EXPECT_EQ(m.hits()->search(2.5, 0.0, 0.75), nullptr);  // rays passed, nothing was hit
+  }
+}
+
 TEST(OccupancyMap, TwoHitsMakeAVoxelOccupiedOneDoesNot) {
   OccupancyMap m(params(0.3));
   Pose pose;
