@@ -426,15 +426,9 @@ Pose placeStart(const Reader& r, const TriangleMesh& mesh, const geom::VerticalI
       if (auto hit = geom::firstHit(mesh, centre, dir); hit && hit->normal.dot(dir) > 0) ++back;
     }
   if (back >= 4) r.fail("start", "start pose is inside a closed solid at " + where.str());
-  // Tilted with the ground, as the vehicle will stand there: the first scan's pose (and the
-  // ground the episode seeds around it) follows a ramp instead of cutting into it.
   Pose pose;
   pose.position = contact;
   pose.yaw = yaw;
-  if (up.z() < 1.0) {  // level ground stays exactly level
-    pose.pitch = -std::asin(std::clamp(fwd.z(), -1.0, 1.0));
-    pose.roll = std::atan2(up.cross(fwd).z(), up.z());
-  }
   return pose;
 }
 

@@ -3,8 +3,6 @@
 #include "sim/config.hpp"
 #include "sim/world.hpp"
 
-#include <octomap/OcTree.h>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -312,63 +310,6 @@ TEST(Episode, ClosedLoopExploresTheRoomWithEachDetector) {
               "index,time_s,attempts,successes,nodes_kept,area_m2,eta_n,frontiers,duration_ms,detector_ms,"
               "view_ms,planner_ms,roadmap_nodes,local_frontiers,remembered_frontiers,has_goal,relocating,cpu_ms,stop");
     EXPECT_EQ(static_cast<long>(w.size()), s.windows + 1);
-  }
-}
-
-// A start half way up a 10 deg ramp between walls, a landing at each end. The ground
-// the episode seeds around the start lies in the ramp's plane: seeded level (the start
-// pose was level before the vehicle settled), it was a disc of occupied voxels above
-// the ramp downhill and a step uphill, and neither detector left the start (the
-// garage's ramp: complete at 10.5 and 14.5 s, coverage 0.003).
-TEST(Episode, AStartOnARampSeedsTheRampsPlaneAndDrivesOff) {
-  const char* yaml = R"(name: ramp
-description: a walled 10 deg ramp between two landings
-bounds: {min: [-16, -4, -1], max: [16, 4, 6]}
-start: {x: 0, y: 0, z: 1.8, yaw_deg: 0}
-items:
-  - {type: box, position: [-13, 0, -0.2], size: [6, 6, 0.2]}
-  - {type: ramp, position: [0, 0, 0], length: 20, width: 6, angle_deg: 10}
-  - {type: box, position: [13, 0, 3.327], size: [6, 6, 0.2]}
-  - {type: box, position: [0, 3.1, -0.2], size: [32, 0.2, 6]}
-  - {type: box, position: [0, -3.1, -0.2], size: [32, 0.2, 6]}
-)";
-  const std::string path =
-      (fs::path(::testing::TempDir()) / ("episode_ramp_" + std::to_string(::getpid()) + ".yaml")).string();
-  std::ofstream(path) << yaml;
-  const World w = loadWorld(path);
-  ASSERT_NEAR(w.start.pitch, -10 * M_PI / 180, 1e-6);
-  {
-    // The first scan's map: within 2 m of the start (below the lowest beam) the occupied
-    // voxels are the seeded ground, and none of them lies above the ramp's surface.
-    Config c = loadRunConfig("", "ada", {}, {});
-    c.episode.duration_s = 0.1;
-    c.episode.snapshot_every_s = 0;
-    EpisodeOptions o;
-    o.detector = "ada";
-    o.out_dir = tempDir("ramp_seed");
-    runExploration(w, c, o);
-    octomap::OcTree tree(0.1);
-    ASSERT_TRUE(tree.readBinary(o.out_dir + "/map.bt"));
-    int floating = 0, ground = 0;
-    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
-      if (!tree.isNodeOccupied(*it) || std::hypot(it.getX(), it.getY()) > 2.0) continue;
-      const double surface = (it.getX() + 10.0) * std::tan(10 * M_PI / 180);
-      ++(it.getZ() > surface + 0.1 ? floating : ground);
-    }
-    EXPECT_GT(ground, 30);
-    EXPECT_EQ(floating, 0);
-  }
-  for (const std::string det : {"ada", "dsvp"}) {
-    Config c = loadRunConfig("", det, {}, {});
-    c.episode.duration_s = 30;
-    c.episode.snapshot_every_s = 0;
-    EpisodeOptions o;
-    o.detector = det;
-    o.seed = 1;
-    o.out_dir = tempDir("ramp_" + det);
-    const EpisodeSummary s = runExploration(w, c, o);
-    EXPECT_EQ(s.collisions, 0) << det;
-    EXPECT_GT(s.traveled_m, 5.0) << det << ": " << s.status << " " << s.reason;
   }
 }
 

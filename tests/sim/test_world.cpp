@@ -159,20 +159,6 @@ TEST(World, StartZIsOnTheGroundOfSlopesAndStackedFloors) {
   const World slope = loadWorld(writeWorld("slope", std::string(kHeader) +
       "items:\n  - {type: ramp, position: [0, 0, 0], length: 20, width: 20, angle_deg: 10}\n"));
   EXPECT_NEAR(slope.start.position.z(), 10 * std::tan(10 * M_PI / 180), 1e-4);
-  // The start pose is tilted with the ground (the episode seeds the ground around the
-  // start in that plane; level, a ramp start cut into the ramp), its heading kept.
-  const Eigen::Vector3d normal(-std::sin(10 * M_PI / 180), 0, std::cos(10 * M_PI / 180));
-  EXPECT_NEAR(slope.start.pitch, -10 * M_PI / 180, 1e-6);  // nose up the slope
-  EXPECT_NEAR(slope.start.roll, 0.0, 1e-9);
-  EXPECT_LT((slope.start.rotation().col(2) - normal).norm(), 1e-6);
-  std::string across = std::string(kHeader) +
-      "items:\n  - {type: ramp, position: [0, 0, 0], length: 20, width: 20, angle_deg: 10}\n";
-  across.replace(across.find("yaw_deg: 0"), 10, "yaw_deg: 90");
-  const World side = loadWorld(writeWorld("slope_side", across));
-  EXPECT_NEAR(side.start.roll, -10 * M_PI / 180, 1e-6);  // facing +y: its left side (-x) is low
-  EXPECT_NEAR(side.start.pitch, 0.0, 1e-9);
-  EXPECT_NEAR(side.start.yaw, M_PI / 2, 1e-12);
-  EXPECT_LT((side.start.rotation().col(2) - normal).norm(), 1e-6);
   // Two floors: without z the lowest, with z the one below it.
   const std::string floors =
       "name: t\nbounds: {min: [-10, -10, -1], max: [10, 10, 8]}\n%START%\nitems:\n" + std::string(kFloor) +
@@ -183,9 +169,6 @@ TEST(World, StartZIsOnTheGroundOfSlopesAndStackedFloors) {
     return s;
   };
   EXPECT_NEAR(loadWorld(writeWorld("f0", with("start: {x: 1, y: 1}"))).start.position.z(), 0.0, 1e-6);
-  const World flat = loadWorld(writeWorld("f0", with("start: {x: 1, y: 1}")));
-  EXPECT_EQ(flat.start.roll, 0.0);  // level ground: exactly level
-  EXPECT_EQ(flat.start.pitch, 0.0);
   EXPECT_NEAR(loadWorld(writeWorld("f1", with("start: {x: 1, y: 1, z: 3.6}"))).start.position.z(), 3.5, 1e-6);
   EXPECT_NEAR(loadWorld(writeWorld("f2", with("start: {x: 1, y: 1, z: 3.2}"))).start.position.z(), 3.5, 1e-6);
   EXPECT_NE(errorOf(writeWorld("f3", with("start: {x: 1, y: 1, z: 6.0}"))).find("in the air"), std::string::npos);
