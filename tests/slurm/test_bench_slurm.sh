@@ -37,7 +37,10 @@ trap '"$HERE/local-cluster.sh" stop "$CLUSTER" || true' EXIT
 "$HERE/local-cluster.sh" start "$CLUSTER" > /dev/null
 export SLURM_CONF=$CLUSTER/slurm.conf
 
-BENCH=(bench --worlds corridor --detectors "ada,dsvp" --seeds 2 --duration 60)
+# 300 s of sim time: a run lasts several seconds of wall time after it starts writing,
+# so the cancel below lands while it runs (with 60 s it once landed as the run ended,
+# which then counted as done).
+BENCH=(bench --worlds corridor --detectors "ada,dsvp" --seeds 2 --duration 300)
 LOCAL=$WORK/local
 SLURM=$WORK/slurm
 SLURM_ARGS=(--backend slurm --array-limit 2 --out "$SLURM")
@@ -54,13 +57,15 @@ fi
 contains "$WORK/bad.out" "explore: error: bench: sbatch failed"
 [ ! -e "$SLURM/slurm/jobs.txt" ] || fail "a refused submission was recorded"
 
-# 2. Slurm, waiting; the task of corridor-ada-seed2 (array index 1) is cancelled as it runs.
+# 2. Slurm, waiting; the task of corridor-ada-seed2 (array index 1) is cancelled as it
+# runs: once Slurm says it runs and its run has started writing metrics.csv.
 "$EXPLORE" "${BENCH[@]}" "${SLURM_ARGS[@]}" --no-plots > "$WORK/slurm1.out" 2>&1 &
 bench_pid=$!
 job=""
-for _ in $(seq 1 600); do
+for _ in $(seq 1 1200); do
   [ -z "$job" ] && [ -s "$SLURM/slurm/jobs.txt" ] && job=$(cut -d' ' -f1 "$SLURM/slurm/jobs.txt")
-  if [ -n "$job" ] && [ "$(squeue -h -j "${job}_1" -o %T 2>/dev/null)" = RUNNING ]; then
+  if [ -n "$job" ] && [ -s "$SLURM/runs/corridor-ada-seed2/metrics.csv" ] &&
+    [ "$(squeue -h -j "${job}_1" -o %T 2>/dev/null)" = RUNNING ]; then
     scancel "${job}_1"
     break
   fi
