@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 namespace explore {
 
@@ -214,18 +215,29 @@ struct GainEvaluator::Cache {
       hitRec(hits->getRoot(), {0, 0, 0}, 1 << hits->getTreeDepth(), glo, ghi);
   }
 
+  // The cells (local, inclusive) of a leaf at `corner` of `size` voxels inside the box
+  // [glo, ghi] (global keys); fillRec and hitRec test that they overlap first.
+  std::pair<std::array<int, 3>, std::array<int, 3>> leafCells(const std::array<int, 3>& corner, int size,
+                                                             const std::array<int, 3>& glo,
+                                                             const std::array<int, 3>& ghi) const {
+    std::array<int, 3> lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max(glo[a], corner[a]) - kmin[a];
+      hi[a] = std::min(ghi[a], corner[a] + size - 1) - kmin[a];
+    }
+    return {lo, hi};
+  }
+
   // The hit record over the box: free cells that held a hit become kHitFree.
   void hitRec(const octomap::OcTreeNode* n, const std::array<int, 3>& corner, int size, const std::array<int, 3>& glo,
               const std::array<int, 3>& ghi) {
     for (int a = 0; a < 3; ++a)
       if (corner[a] > ghi[a] || corner[a] + size - 1 < glo[a]) return;
     if (!hits->nodeHasChildren(n)) {
-      const int ax = std::max(glo[0], corner[0]) - kmin[0], bx = std::min(ghi[0], corner[0] + size - 1) - kmin[0];
-      const int ay = std::max(glo[1], corner[1]) - kmin[1], by = std::min(ghi[1], corner[1] + size - 1) - kmin[1];
-      const int az = std::max(glo[2], corner[2]) - kmin[2], bz = std::min(ghi[2], corner[2] + size - 1) - kmin[2];
-      for (int z = az; z <= bz; ++z)
-        for (int y = ay; y <= by; ++y)
-          for (int x = ax; x <= bx; ++x) {
+      const auto [lo, hi] = leafCells(corner, size, glo, ghi);
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
             std::uint8_t& c = cells[static_cast<std::size_t>((z * ny + y) * nx + x)];
             if (c == kFree) c = kHitFree;
           }
@@ -251,13 +263,11 @@ struct GainEvaluator::Cache {
                                        kmin[0])] = v;
         return;
       }
-      const int ax = std::max(glo[0], corner[0]) - kmin[0], bx = std::min(ghi[0], corner[0] + size - 1) - kmin[0];
-      const int ay = std::max(glo[1], corner[1]) - kmin[1], by = std::min(ghi[1], corner[1] + size - 1) - kmin[1];
-      const int az = std::max(glo[2], corner[2]) - kmin[2], bz = std::min(ghi[2], corner[2] + size - 1) - kmin[2];
-      for (int z = az; z <= bz; ++z)
-        for (int y = ay; y <= by; ++y) {
+      const auto [lo, hi] = leafCells(corner, size, glo, ghi);
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) {
           std::uint8_t* row = &cells[static_cast<std::size_t>((z * ny + y) * nx)];
-          std::memset(row + ax, v, static_cast<std::size_t>(bx - ax + 1));
+          std::memset(row + lo[0], v, static_cast<std::size_t>(hi[0] - lo[0] + 1));
         }
       return;
     }

@@ -44,15 +44,15 @@ struct LidarParams {
   }
 };
 
-// What rays see: an Embree scene of triangles, plus (when built from a World) its upright
-// cylinders as exact prisms (sim/prism_field.hpp) instead of their triangles. Both give the
-// same distances (tests/sim/test_prism_field.cpp). Not thread-safe: fans reuse scratch.
 // The kernel sets lidar.embree_isa names besides "auto", narrowest first (Embree's
 // SSE2, SSE4.2, AVX, AVX2 and AVX-512 kernels).
 const std::vector<std::string>& embreeIsas();
 // The same as one line for messages: "auto, sse2, sse4.2, avx, avx2 or avx512".
 std::string embreeIsaList();
 
+// What rays see: an Embree scene of triangles, plus (when built from a World) its upright
+// cylinders as exact prisms (sim/prism_field.hpp) instead of their triangles. Both give the
+// same distances (tests/sim/test_prism_field.cpp). Not thread-safe: fans reuse scratch.
 class RayScene {
  public:
   // isa: LidarParams::embree_isa (a run passes its own; "auto" here, for the analytic
