@@ -63,6 +63,9 @@ struct RenderParams {
   bool oblique = true; // also write an oblique 3D view
   double cut_above_m = 2.0;  // m; under a ceiling/upper floor, geometry above robot z + this is cut away
   double voxel_m = 0.5;      // m; explored voxels are drawn at the CMU metric's 0.5 m
+  // Also draw the voxel faces hidden inside the explored set (the same picture but for
+  // edge pixels, about twice the vertices: for comparison, bench_render's BM_Render).
+  bool hidden_faces = false;
 
   template <class V>
   void visit(V& v) {
@@ -71,6 +74,7 @@ struct RenderParams {
     v("oblique", oblique);
     v("cut_above_m", cut_above_m);
     v("voxel_m", voxel_m);
+    v("hidden_faces", hidden_faces);
   }
 };
 

@@ -91,8 +91,40 @@ Rgb scaled(const Rgb& c, double k) {
   return {f(c[0]), f(c[1]), f(c[2])};
 }
 
-// Explored voxels: top faces only (top-down) or the three faces the oblique camera sees.
-void drawVoxels(const SnapshotData& data, ViewKind view, double voxel) {
+// The voxels that hide their neighbours' shared faces, as bits over the voxels'
+// bounding box (a few 100 kB for the shipped worlds; a box beyond kMaxBits culls nothing).
+class VoxelGrid {
+ public:
+  static constexpr std::uint64_t kMaxBits = std::uint64_t(1) << 28;  // 32 MiB
+  bool init(const Eigen::Array3i& lo, const Eigen::Array3i& hi) {
+    lo_ = lo - 1;  // a margin of one, so that neighbour look-ups need no bounds check
+    n_ = hi - lo + 3;
+    const std::uint64_t bits = std::uint64_t(n_.x()) * std::uint64_t(n_.y()) * std::uint64_t(n_.z());
+    if (bits > kMaxBits) return false;
+    words_.assign((bits + 63) / 64, 0);
+    return true;
+  }
+  std::uint64_t index(const Eigen::Array3i& k) const {
+    const Eigen::Array3i r = k - lo_;
+    return (std::uint64_t(r.z()) * std::uint64_t(n_.y()) + std::uint64_t(r.y())) * std::uint64_t(n_.x()) +
+           std::uint64_t(r.x());
+  }
+  void set(std::uint64_t i) { words_[i >> 6] |= std::uint64_t(1) << (i & 63); }
+  bool test(std::uint64_t i) const { return (words_[i >> 6] >> (i & 63)) & 1; }
+  std::uint64_t strideY() const { return std::uint64_t(n_.x()); }
+  std::uint64_t strideZ() const { return std::uint64_t(n_.x()) * std::uint64_t(n_.y()); }
+
+ private:
+  Eigen::Array3i lo_, n_;
+  std::vector<std::uint64_t> words_;
+};
+
+}  // namespace
+
+void voxelQuads(const SnapshotData& data, ViewKind view, double voxel, std::optional<double> cut_z,
+                bool hidden_faces, VoxelQuads& out) {
+  out.xyz.clear();
+  out.rgb.clear();
   if (data.explored.empty()) return;
   const bool by_time = data.explored_first_seen_s.size() == data.explored.size();
   float zlo = data.explored.front().z(), zhi = zlo;
@@ -103,35 +135,82 @@ void drawVoxels(const SnapshotData& data, ViewKind view, double voxel) {
   const double t_span = data.first_seen_max_s > 0 ? data.first_seen_max_s : std::max(data.time_s, 1e-6);
   const float h = static_cast<float>(voxel / 2.0);
   const bool top_only = view == ViewKind::TopDown;
-  std::vector<float> xyz;
-  std::vector<std::uint8_t> rgb;
+  // The voxels' grid indices; culling only when every centre lies on the voxel grid
+  // (a render.voxel_m other than the 0.5 m the centres come on draws every face).
+  const std::size_t n = data.explored.size();
+  const auto key = [&](const Eigen::Vector3f& c) {
+    return (c.cast<double>().array() / voxel - 0.5).round().cast<int>();
+  };
+  bool cull = !hidden_faces;
+  Eigen::Array3i lo = key(data.explored.front()), hi = lo;
+  for (std::size_t i = 0; cull && i < n; ++i) {
+    const Eigen::Array3i k = key(data.explored[i]);
+    const Eigen::Array3d off = data.explored[i].cast<double>().array() / voxel - 0.5 - k.cast<double>();
+    if (off.abs().maxCoeff() > 1e-3) cull = false;
+    lo = lo.min(k);
+    hi = hi.max(k);
+  }
+  // A neighbour hides the face it shares with a voxel: that face lies inside the
+  // explored set, behind the neighbour's own faces, which the camera (from above, or
+  // from the south-west and above, seeing +z, -y and -x faces) sees first. A neighbour
+  // reaching above the cut is clipped open and hides nothing.
+  VoxelGrid occluders;
+  cull = cull && occluders.init(lo, hi);
+  if (cull)
+    for (const auto& c : data.explored)
+      if (!cut_z || double(c.z()) + h <= *cut_z) occluders.set(occluders.index(key(c)));
   const std::size_t faces = top_only ? 1 : 3;
-  xyz.reserve(data.explored.size() * faces * 12);
-  rgb.reserve(data.explored.size() * faces * 12);
+  out.xyz.reserve(n * faces * 12);
+  out.rgb.reserve(n * faces * 12);
   auto quad = [&](const Eigen::Vector3f (&q)[4], const Rgb& c) {
     for (const auto& p : q) {
-      xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-      rgb.insert(rgb.end(), {c[0], c[1], c[2]});
+      out.xyz.insert(out.xyz.end(), {p.x(), p.y(), p.z()});
+      out.rgb.insert(out.rgb.end(), {c[0], c[1], c[2]});
     }
   };
-  for (std::size_t i = 0; i < data.explored.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& v = data.explored[i];
+    bool top = true, south = !top_only, west = !top_only;
+    if (cull) {
+      const std::uint64_t at = occluders.index(key(v));
+      top = !occluders.test(at + occluders.strideZ());
+      south = south && !occluders.test(at - occluders.strideY());
+      west = west && !occluders.test(at - 1);
+      if (!top && !south && !west) continue;
+    }
     const double t = by_time ? data.explored_first_seen_s[i] / t_span
                              : (zhi > zlo ? (v.z() - zlo) / (zhi - zlo) : 0.5);
     const Rgb c = explorationColor(std::clamp(t, 0.0, 1.0));
     const float x0 = v.x() - h, x1 = v.x() + h, y0 = v.y() - h, y1 = v.y() + h;
     const float z0 = v.z() - h, z1 = v.z() + h;
-    quad({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}}, c);
-    if (!top_only) {
-      quad({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, scaled(c, 0.62));  // -y face
-      quad({{x0, y0, z0}, {x0, y1, z0}, {x0, y1, z1}, {x0, y0, z1}}, scaled(c, 0.78));  // -x face
-    }
+    if (top) quad({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}}, c);
+    if (south) quad({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, scaled(c, 0.62));  // -y face
+    if (west) quad({{x0, y0, z0}, {x0, y1, z0}, {x0, y1, z1}, {x0, y0, z1}}, scaled(c, 0.78));   // -x face
   }
+}
+
+VoxelQuads voxelQuads(const SnapshotData& data, ViewKind view, double voxel,
+                      std::optional<double> cut_z, bool hidden_faces) {
+  VoxelQuads out;
+  voxelQuads(data, view, voxel, cut_z, hidden_faces, out);
+  return out;
+}
+
+namespace {
+
+// Explored voxels: top faces only (top-down) or the three faces the oblique camera sees,
+// of those on the explored set's surface (voxelQuads).
+// `q`: the scene's buffers, kept from one snapshot to the next (a few MB: fresh ones
+// cost page faults on every frame).
+void drawVoxels(const SnapshotData& data, ViewKind view, const RenderParams& params,
+                std::optional<double> cut_z, VoxelQuads& q) {
+  voxelQuads(data, view, params.voxel_m, cut_z, params.hidden_faces, q);
+  if (q.xyz.empty()) return;
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_COLOR_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, xyz.data());
-  glColorPointer(3, GL_UNSIGNED_BYTE, 0, rgb.data());
-  glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(xyz.size() / 3));
+  glVertexPointer(3, GL_FLOAT, 0, q.xyz.data());
+  glColorPointer(3, GL_UNSIGNED_BYTE, 0, q.rgb.data());
+  glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(q.xyz.size() / 3));
   glDisableClientState(GL_COLOR_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
 }
@@ -445,7 +524,7 @@ void GlScene::draw(const SnapshotData& data, ViewKind view, const Camera& cam) c
   glPolygonOffset(1.0f, 2.0f);
   glCallList(surfaces_);
   glDisable(GL_POLYGON_OFFSET_FILL);
-  drawVoxels(data, view, params_.voxel_m);
+  drawVoxels(data, view, params_, cutting ? std::optional<double>(cut) : std::nullopt, quads_);
 
   if (view == ViewKind::TopDown) {
     // Wall outlines of the robot's level only (the floor below would show through otherwise).

@@ -37,6 +37,22 @@ Rgb surfaceGrey(const Eigen::Vector3f& n);
 // Colour of an explored voxel, t in [0, 1] (viridis, without its darkest part).
 Rgb explorationColor(double t);
 
+// The explored voxels' quads as GL_QUADS arrays (4 vertices of xyz floats and rgb bytes
+// each): the top face, and for the oblique view also the -y and -x faces, of each voxel
+// (render.voxel_m cubes around data.explored). Faces shared with another explored voxel
+// are left out (they lie inside the set, behind that voxel's faces), unless
+// `hidden_faces`; with `cut_z` (the view cut under a ceiling), a neighbour reaching
+// above it hides nothing.
+struct VoxelQuads {
+  std::vector<float> xyz;
+  std::vector<std::uint8_t> rgb;
+};
+VoxelQuads voxelQuads(const SnapshotData& data, ViewKind view, double voxel,
+                      std::optional<double> cut_z, bool hidden_faces);
+// The same into `out` (cleared first), whose capacity is reused.
+void voxelQuads(const SnapshotData& data, ViewKind view, double voxel, std::optional<double> cut_z,
+                bool hidden_faces, VoxelQuads& out);
+
 // Height of the header band (title, time, legend) for an image of this size.
 int headerHeight(int width, int height);
 
@@ -87,6 +103,7 @@ class GlScene {
   bool overhead(double robot_z) const;
   unsigned surfaces_ = 0;  // display list: shaded triangles
   unsigned outlines_ = 0;  // display list: top edges of steep triangles (top-down walls)
+  mutable VoxelQuads quads_;  // the explored voxels' vertex arrays, reused frame to frame
 };
 
 // CPU drawing on an Image (after the GL pixels were read back).

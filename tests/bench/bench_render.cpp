@@ -1,6 +1,7 @@
 // Snapshot cost: one 1024 x 1024 OSMesa render of a shipped world with a large
 // explored set (every surface voxel within R metres of the start), per view.
 #include "sim/render.hpp"
+#include "sim/render_scene.hpp"
 #include "sim/world.hpp"
 
 #include <benchmark/benchmark.h>
@@ -38,23 +39,33 @@ void coverage(const World& w, const Eigen::Vector3d& c, double radius, SnapshotD
   d.time_s = radius;
 }
 
-void BM_Render(benchmark::State& state, const char* world, double radius, ViewKind view) {
+// hidden_faces: also draw the voxel faces inside the explored set.
+void BM_Render(benchmark::State& state, const char* world, double radius, ViewKind view,
+               bool hidden_faces) {
   const World w = loadWorld(world);
   RenderParams p;  // 1024 x 1024
+  p.hidden_faces = hidden_faces;
   auto r = makeOsmesaRenderer(w, p);
   SnapshotData d;
   d.robot = w.start;
   coverage(w, w.start.position, radius, d);
   for (auto _ : state) benchmark::DoNotOptimize(r->render(d, view).rgb.data());
+  state.counters["quads"] =
+      static_cast<double>(render::voxelQuads(d, view, p.voxel_m, std::nullopt, hidden_faces).xyz.size() / 12);
   state.counters["voxels"] = static_cast<double>(d.explored.size());
   state.counters["triangles"] = static_cast<double>(w.mesh.triangles.size());
 }
 
-BENCHMARK_CAPTURE(BM_Render, corridor_topdown, "corridor", 60.0, ViewKind::TopDown)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Render, corridor_oblique, "corridor", 60.0, ViewKind::Oblique)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Render, garage_topdown, "garage", 60.0, ViewKind::TopDown)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Render, garage_oblique, "garage", 60.0, ViewKind::Oblique)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Render, forest_oblique, "forest", 60.0, ViewKind::Oblique)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, corridor_topdown, "corridor", 60.0, ViewKind::TopDown, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, corridor_topdown_hidden_faces, "corridor", 60.0, ViewKind::TopDown, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, corridor_oblique, "corridor", 60.0, ViewKind::Oblique, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, corridor_oblique_hidden_faces, "corridor", 60.0, ViewKind::Oblique, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, garage_topdown, "garage", 60.0, ViewKind::TopDown, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, garage_topdown_hidden_faces, "garage", 60.0, ViewKind::TopDown, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, garage_oblique, "garage", 60.0, ViewKind::Oblique, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, garage_oblique_hidden_faces, "garage", 60.0, ViewKind::Oblique, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, forest_oblique, "forest", 60.0, ViewKind::Oblique, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Render, forest_oblique_hidden_faces, "forest", 60.0, ViewKind::Oblique, true)->Unit(benchmark::kMillisecond);
 
 void BM_WritePng(benchmark::State& state) {
   const World w = loadWorld("corridor");
@@ -69,3 +80,17 @@ void BM_WritePng(benchmark::State& state) {
 BENCHMARK(BM_WritePng)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// The quads alone (no GL): the culling's own cost.
+void BM_VoxelQuads(benchmark::State& state, const char* world, ViewKind view, bool hidden_faces) {
+  const World w = loadWorld(world);
+  SnapshotData d;
+  d.robot = w.start;
+  coverage(w, w.start.position, 60.0, d);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(render::voxelQuads(d, view, 0.5, std::nullopt, hidden_faces).xyz.data());
+}
+BENCHMARK_CAPTURE(BM_VoxelQuads, corridor_topdown, "corridor", ViewKind::TopDown, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VoxelQuads, corridor_topdown_hidden_faces, "corridor", ViewKind::TopDown, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VoxelQuads, corridor_oblique, "corridor", ViewKind::Oblique, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VoxelQuads, corridor_oblique_hidden_faces, "corridor", ViewKind::Oblique, true)->Unit(benchmark::kMillisecond);

@@ -327,6 +327,100 @@ TEST(Render, OpenSkyIsNotCut) {
   EXPECT_COLOR(img, *cam.toPixel({3.0, 0.0, 2.7}), render::surfaceGrey({-1, 0, 0}));
 }
 
+// Brute-force oracle of the culling: a face is drawn exactly when no voxel lies across it
+// (one reaching above the cut counting as none); quads compared as sets of
+// (corner, colour) tuples.
+using QuadKey = std::tuple<float, float, float, float, float, float, std::uint8_t>;
+std::multiset<QuadKey> quadSet(const render::VoxelQuads& q) {
+  std::multiset<QuadKey> s;
+  for (std::size_t i = 0; i + 12 <= q.xyz.size(); i += 12) {
+    float lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min({q.xyz[i + a], q.xyz[i + 3 + a], q.xyz[i + 6 + a], q.xyz[i + 9 + a]});
+      hi[a] = std::max({q.xyz[i + a], q.xyz[i + 3 + a], q.xyz[i + 6 + a], q.xyz[i + 9 + a]});
+    }
+    s.emplace(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], q.rgb[i]);
+  }
+  return s;
+}
+
+TEST(Render, VoxelFacesInsideTheExploredSetAreLeftOut) {
+  std::uint64_t state = 7;
+  auto next = [&] { state = state * 6364136223846793005ULL + 1442695040888963407ULL; return state >> 33; };
+  for (int trial = 0; trial < 20; ++trial) {
+    SnapshotData d;
+    d.time_s = 100.0;
+    std::set<std::tuple<int, int, int>> cells;
+    const int count = 50 + int(next() % 400);
+    while (int(cells.size()) < count) cells.emplace(int(next() % 9) - 4, int(next() % 9) - 4, int(next() % 6) - 1);
+    for (const auto& [x, y, z] : cells) {
+      d.explored.emplace_back(0.5f * x + 0.25f, 0.5f * y + 0.25f, 0.5f * z + 0.25f);
+      d.explored_first_seen_s.push_back(float(next() % 100));
+    }
+    const std::optional<double> cut = trial % 2 ? std::optional<double>(0.7 + 0.5 * double(next() % 4)) : std::nullopt;
+    for (ViewKind view : {ViewKind::TopDown, ViewKind::Oblique}) {
+      const render::VoxelQuads all = render::voxelQuads(d, view, 0.5, cut, true);
+      const render::VoxelQuads culled = render::voxelQuads(d, view, 0.5, cut, false);
+      // The oracle: every face of `all` whose neighbour across it is absent (or clipped).
+      auto occludes = [&](int x, int y, int z) {
+        return cells.count({x, y, z}) && (!cut || 0.5 * z + 0.5 <= *cut);
+      };
+      render::VoxelQuads want;
+      const std::size_t per = view == ViewKind::TopDown ? 1 : 3;
+      ASSERT_EQ(all.xyz.size(), cells.size() * per * 12);
+      std::size_t v = 0;
+      for (const Eigen::Vector3f& c : d.explored) {
+        const int x = int(std::floor(c.x() / 0.5f)), y = int(std::floor(c.y() / 0.5f)), z = int(std::floor(c.z() / 0.5f));
+        const bool keep[3] = {!occludes(x, y, z + 1), !occludes(x, y - 1, z), !occludes(x - 1, y, z)};
+        for (std::size_t f = 0; f < per; ++f, ++v)
+          if (keep[f]) {
+            want.xyz.insert(want.xyz.end(), all.xyz.begin() + 12 * v, all.xyz.begin() + 12 * v + 12);
+            want.rgb.insert(want.rgb.end(), all.rgb.begin() + 12 * v, all.rgb.begin() + 12 * v + 12);
+          }
+      }
+      EXPECT_LT(culled.xyz.size(), all.xyz.size()) << "trial " << trial;
+      EXPECT_EQ(quadSet(culled), quadSet(want)) << "trial " << trial;
+    }
+  }
+}
+
+// Centres off the voxel grid (render.voxel_m other than the grid's 0.5 m): every face.
+TEST(Render, VoxelsOffTheirGridKeepEveryFace) {
+  SnapshotData d;
+  d.explored = {{0.25f, 0.25f, 0.25f}, {0.75f, 0.25f, 0.25f}, {0.25f, 0.25f, 0.75f}};
+  EXPECT_EQ(render::voxelQuads(d, ViewKind::Oblique, 0.5, std::nullopt, false).xyz.size(), 3u * 3 * 12 - 2 * 12);
+  EXPECT_EQ(render::voxelQuads(d, ViewKind::Oblique, 0.4, std::nullopt, false).xyz.size(), 3u * 3 * 12);
+}
+
+// The picture is the same without the hidden faces, but for pixels on the voxels' edges.
+TEST(Render, HiddenVoxelFacesDoNotChangeThePicture) {
+  const World w = floorAndWall();
+  for (ViewKind view : {ViewKind::TopDown, ViewKind::Oblique}) {
+    RenderParams p = smallParams();
+    SnapshotData d;
+    d.time_s = 50.0;
+    d.robot.position = {-5.0, -3.0, 0.0};
+    for (int x = -6; x < 6; ++x)
+      for (int y = -6; y < 6; ++y)
+        for (int z = 0; z < 4; ++z)
+          if ((x + y + z) % 5 != 0) {
+            d.explored.emplace_back(0.5f * x + 0.25f, 0.5f * y + 0.25f, 0.5f * z + 0.25f);
+            d.explored_first_seen_s.push_back(float((x * 7 + y * 3 + z) & 31));
+          }
+    const Image culled = makeOsmesaRenderer(w, p)->render(d, view);
+    p.hidden_faces = true;
+    const Image all = makeOsmesaRenderer(w, p)->render(d, view);
+    ASSERT_EQ(culled.rgb.size(), all.rgb.size());
+    std::size_t differ = 0, voxel_px = 0;
+    for (std::size_t i = 0; i < culled.rgb.size(); i += 3) {
+      differ += !std::equal(&culled.rgb[i], &culled.rgb[i] + 3, &all.rgb[i]);
+      voxel_px += !std::equal(&all.rgb[i], &all.rgb[i] + 3, colors::kBackground.begin());
+    }
+    EXPECT_GT(voxel_px, 5000u);
+    EXPECT_LT(differ, voxel_px / 50) << "view " << int(view);
+  }
+}
+
 TEST(Render, PngWritesAndReadsBack) {
   Image img;
   img.width = 7;
