@@ -18,8 +18,8 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <thread>
-#include <unordered_set>
 #include <vector>
 
 namespace explore {
@@ -92,20 +92,17 @@ void seedStartGround(OccupancyMap& map, const Pose& start, double radius, double
 constexpr double kCheckpointEvery_s = 30.0;
 
 // Explored 0.5 m voxels with the sim time each was first seen (snapshot colouring).
-// Kept apart from ExploredVolume, and only when snapshots are on.
+// Kept apart from the scoring's ExploredVolume, and only when snapshots are on; its own
+// ExploredVolume (a bitset over the mesh's bounds) tells which hits are new.
 class SeenVoxels {
  public:
+  explicit SeenVoxels(const Eigen::AlignedBox3d& box) : seen_(kVoxel, box) {}
   void addScan(const Scan& scan, double t) {
     for (const ScanRay& r : scan.rays) {
-      if (!r.hit) continue;
-      const Eigen::Vector3i k = (r.p_world / kVoxel).array().floor().cast<int>();
-      const std::uint64_t key = (std::uint64_t(std::uint32_t(k.x() + (1 << 20))) << 42) |
-                                (std::uint64_t(std::uint32_t(k.y() + (1 << 20))) << 21) |
-                                std::uint64_t(std::uint32_t(k.z() + (1 << 20)));
-      if (seen_.insert(key).second) {
-        centres_.push_back((k.cast<float>().array() + 0.5f) * kVoxel);
-        first_seen_.push_back(static_cast<float>(t));
-      }
+      if (!r.hit || !seen_.addPoint(r.p_world)) continue;
+      const Eigen::Vector3f k = (r.p_world / kVoxel).array().floor();
+      centres_.push_back((k.array() + 0.5f) * kVoxel);
+      first_seen_.push_back(static_cast<float>(t));
     }
   }
   const std::vector<Eigen::Vector3f>& centres() const { return centres_; }
@@ -113,7 +110,7 @@ class SeenVoxels {
 
  private:
   static constexpr float kVoxel = 0.5f;
-  std::unordered_set<std::uint64_t> seen_;
+  ExploredVolume seen_;
   std::vector<Eigen::Vector3f> centres_;
   std::vector<float> first_seen_;
 };
@@ -207,6 +204,7 @@ class Episode {
     // With a renderer the final snapshot is always written; snapshot_every_s > 0 adds the
     // periodic ones.
     snapshots_ = renderer != nullptr;
+    if (snapshots_) seen_.emplace(world.mesh.bounds());
     snapshot_every_ = snapshots_ && config.episode.snapshot_every_s > 0
                           ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz))
                           : 0;
@@ -304,7 +302,7 @@ class Episode {
     ++sum_.scans;
     sum_.stages.metrics += secondsSince(t0);
     if (snapshots_) {
-      seen_.addScan(scan(), t);
+      seen_->addScan(scan(), t);
       trail_.push_back(pose.position);
     }
   }
@@ -380,8 +378,8 @@ class Episode {
     d.title = world_.name + " / " + options_.detector + " / seed " + std::to_string(options_.seed);
     d.robot = vehicle_.pose();
     d.trajectory = trail_;
-    d.explored = seen_.centres();
-    d.explored_first_seen_s = seen_.firstSeen();
+    d.explored = seen_->centres();
+    d.explored_first_seen_s = seen_->firstSeen();
     if (const WindowResult* w = autonomy_.lastWindow()) {
       job->window = *w;
       d.window = &job->window;
@@ -522,7 +520,7 @@ class Episode {
   } pending_row_;
   double pending_runtime_ms_ = 0;  // planning-cycle runtime since the last metrics row
   double window_ms_sum_ = 0, window_cpu_ms_sum_ = 0, planner_ms_sum_ = 0, attempts_sum_ = 0, successes_sum_ = 0;
-  SeenVoxels seen_;
+  std::optional<SeenVoxels> seen_;  // with snapshots only
   std::vector<Eigen::Vector3d> trail_;  // robot positions at the scan rate, for snapshots
   double last_snapshot_t_ = -1;
   Clock::time_point last_progress_ = Clock::now();
