@@ -115,7 +115,7 @@ class VoxelGrid {
   std::uint64_t strideZ() const { return std::uint64_t(n_.x()) * std::uint64_t(n_.y()); }
 
  private:
-  Eigen::Array3i lo_, n_;
+  Eigen::Array3i lo_ = Eigen::Array3i::Zero(), n_ = Eigen::Array3i::Zero();
   std::vector<std::uint64_t> words_;
 };
 
