@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
-#include <optional>
 #include <thread>
 #include <vector>
 
@@ -91,26 +90,18 @@ void seedStartGround(OccupancyMap& map, const Pose& start, double radius, double
 // once per wall second, a few hundred bytes each.
 constexpr double kCheckpointEvery_s = 30.0;
 
-// Explored 0.5 m voxels with the sim time each was first seen (snapshot colouring).
-// Kept apart from the scoring's ExploredVolume, and only when snapshots are on; its own
-// ExploredVolume (a bitset over the mesh's bounds) tells which hits are new.
+// Explored 0.5 m voxels with the sim time each was first seen (snapshot colouring):
+// the voxels Scoring::addScan reports new, kept only when snapshots are on.
 class SeenVoxels {
  public:
-  explicit SeenVoxels(const Eigen::AlignedBox3d& box) : seen_(kVoxel, box) {}
-  void addScan(const Scan& scan, double t) {
-    for (const ScanRay& r : scan.rays) {
-      if (!r.hit || !seen_.addPoint(r.p_world)) continue;
-      const Eigen::Vector3f k = (r.p_world / kVoxel).array().floor();
-      centres_.push_back((k.array() + 0.5f) * kVoxel);
-      first_seen_.push_back(static_cast<float>(t));
-    }
+  void add(const std::vector<Eigen::Vector3f>& centres, double t) {
+    centres_.insert(centres_.end(), centres.begin(), centres.end());
+    first_seen_.resize(centres_.size(), static_cast<float>(t));
   }
   const std::vector<Eigen::Vector3f>& centres() const { return centres_; }
   const std::vector<float>& firstSeen() const { return first_seen_; }
 
  private:
-  static constexpr float kVoxel = 0.5f;
-  ExploredVolume seen_;
   std::vector<Eigen::Vector3f> centres_;
   std::vector<float> first_seen_;
 };
@@ -129,13 +120,16 @@ class Scoring {
         explored_(kVoxel, world.mesh.bounds()),
         coverage_(groundTruthVoxels(world, kVoxel), kVoxel, tolerance(config)) {}
 
-  void addScan(const Scan& scan) {
+  // `fresh` (if given) is set to the centres of the voxels this scan explored first.
+  void addScan(const Scan& scan, std::vector<Eigen::Vector3f>* fresh = nullptr) {
+    if (fresh) fresh->clear();
     for (const ScanRay& r : scan.rays) {
       if (!r.hit) continue;
       if (explored_.addPoint(r.p_world)) {
         const Eigen::Vector3d centre =
             ((r.p_world.cast<double>() / kVoxel).array().floor() + 0.5).matrix() * kVoxel;
         ++(bounds_.contains(centre) ? in_bounds_ : out_of_bounds_);
+        if (fresh) fresh->push_back(centre.cast<float>());
       }
       coverage_.addPoint(r.p_world);
     }
@@ -204,7 +198,6 @@ class Episode {
     // With a renderer the final snapshot is always written; snapshot_every_s > 0 adds the
     // periodic ones.
     snapshots_ = renderer != nullptr;
-    if (snapshots_) seen_.emplace(world.mesh.bounds());
     snapshot_every_ = snapshots_ && config.episode.snapshot_every_s > 0
                           ? std::max(1L, std::lround(config.episode.snapshot_every_s * hz))
                           : 0;
@@ -292,7 +285,7 @@ class Episode {
   void record(double t) {
     const auto t0 = Clock::now();
     autonomy_.observe(scan(), vehicle_.pose());
-    scoring_.addScan(scan());
+    scoring_.addScan(scan(), snapshots_ ? &fresh_ : nullptr);
     const Pose pose = vehicle_.pose();
     // The metrics row is written once the map has this scan (joinMap): its known
     // volume is kept incrementally by the insertion, no walk over the tree.
@@ -302,7 +295,7 @@ class Episode {
     ++sum_.scans;
     sum_.stages.metrics += secondsSince(t0);
     if (snapshots_) {
-      seen_->addScan(scan(), t);
+      seen_.add(fresh_, t);
       trail_.push_back(pose.position);
     }
   }
@@ -378,8 +371,8 @@ class Episode {
     d.title = world_.name + " / " + options_.detector + " / seed " + std::to_string(options_.seed);
     d.robot = vehicle_.pose();
     d.trajectory = trail_;
-    d.explored = seen_->centres();
-    d.explored_first_seen_s = seen_->firstSeen();
+    d.explored = seen_.centres();
+    d.explored_first_seen_s = seen_.firstSeen();
     if (const WindowResult* w = autonomy_.lastWindow()) {
       job->window = *w;
       d.window = &job->window;
@@ -520,7 +513,8 @@ class Episode {
   } pending_row_;
   double pending_runtime_ms_ = 0;  // planning-cycle runtime since the last metrics row
   double window_ms_sum_ = 0, window_cpu_ms_sum_ = 0, planner_ms_sum_ = 0, attempts_sum_ = 0, successes_sum_ = 0;
-  std::optional<SeenVoxels> seen_;  // with snapshots only
+  SeenVoxels seen_;                     // with snapshots only
+  std::vector<Eigen::Vector3f> fresh_;  // the last scan's newly explored voxels (snapshots only)
   std::vector<Eigen::Vector3d> trail_;  // robot positions at the scan rate, for snapshots
   double last_snapshot_t_ = -1;
   Clock::time_point last_progress_ = Clock::now();
