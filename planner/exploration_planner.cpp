@@ -565,6 +565,17 @@ struct ExplorationPlanner::Impl {
         }
         return;
       }
+      // Frontiers left that the roadmap reaches only over edges the view refused on the
+      // way (the detector's tree passed them; the body check with what the robot has seen
+      // since did not): a passage too narrow for the checked body, not a finished map
+      // (office, DSVP seed 1: 11 frontier nodes in a room behind an 0.8 m door, which
+      // ended `complete` at 55 s).
+      if (counts.behind_refused > 0) {
+        status = PlannerStatus::Stuck;
+        reason = "blocked: " + std::to_string(counts.behind_refused) +
+                 " frontier node(s) lie beyond roadmap edges the view's check refused; " + left;
+        return;
+      }
       status = PlannerStatus::Complete;
       if (!ever_reachable)
         reason = "nothing to explore from the start: no reachable frontier was ever found (" + left + ")";
@@ -584,10 +595,35 @@ struct ExplorationPlanner::Impl {
     const int home = graph.nearest(start_pos);
     counts.start_reachable =
         home >= 0 && static_cast<size_t>(home) < sp.dist.size() && sp.dist[static_cast<size_t>(home)] < kInf;
+    // Where the roadmap would lead with the refused edges back (a flood fill; nothing
+    // is changed).
+    std::vector<char> refused_reach;
+    if (!removed.empty() && !st.empty()) {
+      std::vector<std::vector<int>> extra(static_cast<size_t>(graph.size()));
+      for (const auto& [a, b] : removed) {
+        extra[static_cast<size_t>(a)].push_back(b);
+        extra[static_cast<size_t>(b)].push_back(a);
+      }
+      refused_reach.assign(static_cast<size_t>(graph.size()), 0);
+      std::vector<int> todo;
+      for (const PathStart& s : st)
+        if (!refused_reach[static_cast<size_t>(s.node)]) refused_reach[static_cast<size_t>(s.node)] = 1, todo.push_back(s.node);
+      const auto visit = [&](int v) {
+        if (!refused_reach[static_cast<size_t>(v)]) refused_reach[static_cast<size_t>(v)] = 1, todo.push_back(v);
+      };
+      while (!todo.empty()) {
+        const int u = todo.back();
+        todo.pop_back();
+        for (const Arc& a : graph.arcs(u)) visit(a.to);
+        for (int v : extra[static_cast<size_t>(u)]) visit(v);
+      }
+    }
     for (int n : frontiers) {
       if (visited[static_cast<size_t>(n)]) continue;
       ++counts.left;
-      counts.reachable += static_cast<size_t>(n) < sp.dist.size() && sp.dist[static_cast<size_t>(n)] < kInf;
+      const bool reach = static_cast<size_t>(n) < sp.dist.size() && sp.dist[static_cast<size_t>(n)] < kInf;
+      counts.reachable += reach;
+      counts.behind_refused += !reach && !refused_reach.empty() && refused_reach[static_cast<size_t>(n)];
       counts.abandoned += blacklisted(graph.position(n));
     }
   }

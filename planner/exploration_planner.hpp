@@ -25,6 +25,9 @@ struct FrontierCounts {
   long left = 0;         // remembered frontier nodes not yet visited (blacklisted ones included)
   long reachable = 0;    // of these, reachable on the roadmap from the robot
   long abandoned = 0;    // of these, near an abandoned (blacklisted) goal
+  // Of the unreachable ones, reachable once the edges the view refused (or a wedge
+  // removed) are counted: what keeps them is a refusal, not the world's end.
+  long behind_refused = 0;
   bool checked_start = false;  // the check accepted an edge from the robot to a start node
   bool start_reachable = true; // the roadmap node nearest the run's start is reachable from the robot
 };

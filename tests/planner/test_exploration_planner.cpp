@@ -530,6 +530,41 @@ TEST(ExplorationPlanner, UnreachableFrontiersLeftAfterMovingEndComplete) {
       << p.statusReason();
 }
 
+TEST(ExplorationPlanner, FrontiersBeyondARefusedEdgeEndStuckNotComplete) {
+  // As above (it drove 4 m), but two frontiers are on the roadmap, 3-4 m further east,
+  // behind an edge the view refuses when the path is checked (a door the tree passed
+  // and the body check, with what the robot saw since, does not): the planner removes
+  // that edge, nothing is reachable, and the run is stuck ("blocked"), not complete.
+  WindowBuilder b;
+  b.frontier(b.chain(b.add(0, 0, -1), 4, 0), 10.0);
+  ExplorationPlanner p = makePlanner();
+  update(p, b.w, at(0, 0), 0.0);
+  WindowBuilder c;
+  const int seven = c.chain(c.add(4, 0, -1), 7, 0);
+  c.frontier(seven, 40.0);
+  c.frontier(c.chain(seven, 8, 0), 50.0);
+  update(p, c.w, at(4, 0), 10.0);
+  ASSERT_TRUE(p.hasGoal());
+  const EdgeCheck door = [](const Eigen::Vector3d& a, const Eigen::Vector3d& q) {
+    return (a - q).norm() < 1e-9 || std::max(a.x(), q.x()) < 6.5 || std::min(a.x(), q.x()) > 6.5;
+  };
+  double t = 10.5;
+  for (; t < 200.0 && p.status() == PlannerStatus::Exploring; t += 0.5) update(p, WindowResult{}, at(4, 0), t, door);
+  EXPECT_EQ(p.status(), PlannerStatus::Stuck) << p.statusReason();
+  EXPECT_NE(p.statusReason().find("blocked: 2 frontier node(s) lie beyond roadmap edges the view's check refused"),
+            std::string::npos)
+      << p.statusReason();
+  EXPECT_EQ(p.frontierCounts().reachable, 0);
+  EXPECT_EQ(p.frontierCounts().behind_refused, 2);
+  // With the edge passing, the same planner keeps its goal beyond it all that time.
+  ExplorationPlanner q = makePlanner();
+  update(q, b.w, at(0, 0), 0.0);
+  update(q, c.w, at(4, 0), 10.0);
+  for (double u = 10.5; u < t; u += 0.5) update(q, WindowResult{}, at(4, 0), u);
+  EXPECT_EQ(q.status(), PlannerStatus::Exploring) << q.statusReason();
+  EXPECT_TRUE(q.hasGoal());
+}
+
 TEST(ExplorationPlanner, StrandedOffTheRoadmapWithFrontiersLeftIsStuckNotComplete) {
   // It drove 4 m east to a frontier; two are left west of its start. There the view
   // refuses everything west of x = 3.5 (its tree reaches only 1 m east): each path
