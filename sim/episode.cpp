@@ -118,7 +118,9 @@ class Scoring {
   Scoring(const World& world, const Config& config)
       : bounds_(world.bounds),
         explored_(kVoxel, world.mesh.bounds()),
-        coverage_(groundTruthVoxels(world, kVoxel), kVoxel, tolerance(config)) {}
+        levels_(world.levels, kVoxel),
+        coverage_(groundTruthVoxels(world, kVoxel), kVoxel, tolerance(config), levels_),
+        level_explored_(levels_.size(), 0) {}
 
   // `fresh` (if given) is set to the centres of the voxels this scan explored first.
   void addScan(const Scan& scan, std::vector<Eigen::Vector3f>* fresh = nullptr) {
@@ -129,6 +131,7 @@ class Scoring {
         const Eigen::Vector3d centre =
             ((r.p_world.cast<double>() / kVoxel).array().floor() + 0.5).matrix() * kVoxel;
         ++(bounds_.contains(centre) ? in_bounds_ : out_of_bounds_);
+        if (levels_.size() > 0) ++level_explored_[levels_.of(centre.z())];
         if (fresh) fresh->push_back(centre.cast<float>());
       }
       coverage_.addPoint(r.p_world);
@@ -143,6 +146,18 @@ class Scoring {
   double observedGroundTruth() const { return volume(coverage_.observedVoxels()); }
   double coverage() const { return coverage_.coverage(); }
   double traveled() const { return travel_.distance(); }
+  // Per level (World::levels): explored, ground-truth and observed volumes, coverage.
+  void levels(std::vector<LevelSummary>& out) const {
+    for (std::size_t k = 0; k < out.size() && k < levels_.size(); ++k) {
+      LevelSummary& l = out[k];
+      l.explored_m3 = volume(level_explored_[k]);
+      l.ground_truth_m3 = volume(coverage_.groundTruthVoxels(k));
+      l.observed_ground_truth_m3 = volume(coverage_.observedVoxels(k));
+      l.coverage = coverage_.groundTruthVoxels(k) > 0
+                       ? double(coverage_.observedVoxels(k)) / double(coverage_.groundTruthVoxels(k))
+                       : 0.0;
+    }
+  }
 
  private:
   static constexpr double kVoxel = 0.5;  // m, the CMU metric's voxel
@@ -150,7 +165,9 @@ class Scoring {
   Eigen::AlignedBox3d bounds_;
   ExploredVolume explored_;
   std::size_t in_bounds_ = 0, out_of_bounds_ = 0;  // explored voxels by where their centre lies
+  LevelBands levels_;
   SurfaceCoverage coverage_;
+  std::vector<std::size_t> level_explored_;
   TravelDistance travel_;
 };
 
@@ -182,6 +199,7 @@ class Episode {
     sum_.detector = options.detector;
     sum_.lidar_isa = scene_.isa();
     sum_.seed = options.seed;
+    for (double z : world.levels) sum_.levels.push_back(LevelSummary{z});
     sum_.duration_s = config.episode.duration_s;
     sum_.config_layers = options.config_layers;
     sum_.ground_truth_volume_m3 = scoring_.groundTruth();
@@ -291,6 +309,10 @@ class Episode {
     // volume is kept incrementally by the insertion, no walk over the tree.
     pending_row_ = {t, scoring_.explored(), scoring_.coverage(), scoring_.traveled(), pending_runtime_ms_};
     recorder_.trajectoryRow(t, pose);
+    if (reach_bands_.size() > 0) {
+      LevelSummary& l = sum_.levels[reach_bands_.of(pose.position.z())];
+      if (std::isnan(l.first_reached_s)) l.first_reached_s = t;
+    }
     pending_runtime_ms_ = 0;
     ++sum_.scans;
     sum_.stages.metrics += secondsSince(t0);
@@ -432,6 +454,7 @@ class Episode {
     s.explored_out_of_bounds_m3 = scoring_.outOfBounds();
     s.observed_ground_truth_m3 = scoring_.observedGroundTruth();
     s.coverage = scoring_.coverage();
+    scoring_.levels(s.levels);
     s.traveled_m = scoring_.traveled();
     s.efficiency_m3_per_s = s.sim_time_s > 0 ? s.explored_volume_m3 / s.sim_time_s : 0;
     if (s.windows > 0) {
@@ -513,6 +536,9 @@ class Episode {
   } pending_row_;
   double pending_runtime_ms_ = 0;  // planning-cycle runtime since the last metrics row
   double window_ms_sum_ = 0, window_cpu_ms_sum_ = 0, planner_ms_sum_ = 0, attempts_sum_ = 0, successes_sum_ = 0;
+  // The level the ground contact is on: from 0.15 m below a floor (a ramp's last
+  // centimetres before the deck, the voxel staircase of its slab) to 0.15 m below the next.
+  const LevelBands reach_bands_{world_.levels, 0.15};
   SeenVoxels seen_;                     // with snapshots only
   std::vector<Eigen::Vector3f> fresh_;  // the last scan's newly explored voxels (snapshots only)
   std::vector<Eigen::Vector3d> trail_;  // robot positions at the scan rate, for snapshots

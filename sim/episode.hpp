@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,19 @@ struct StageTimes {
   long view_rebuilds = 0, view_incremental = 0, view_tiles_filled = 0, view_tiles_total = 0;
 };
 
+// One level of a multi-level world (World::levels) at the end of a run: its voxels are
+// those LevelBands gives it (0.5 m voxels of the explored volume and the ground truth).
+struct LevelSummary {
+  double floor_z = 0;  // m, the level's floor height (the world's `levels`)
+  double explored_m3 = 0;
+  double ground_truth_m3 = 0;
+  double observed_ground_truth_m3 = 0;
+  double coverage = 0;  // observed_ground_truth_m3 / ground_truth_m3 (0 if none)
+  // Sim time the vehicle's ground contact first lay on this level (between 0.15 m below
+  // its floor and 0.15 m below the next one); NaN: never.
+  double first_reached_s = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct EpisodeSummary {
   std::string world;
   std::string detector;
@@ -83,6 +97,7 @@ struct EpisodeSummary {
   double explored_out_of_bounds_m3 = 0;
   double observed_ground_truth_m3 = 0;  // the ground-truth voxels hits have observed (SurfaceCoverage)
   double coverage = 0;                  // observed_ground_truth_m3 / ground_truth_volume_m3, in [0, 1]
+  std::vector<LevelSummary> levels;     // per level of a multi-level world; empty otherwise
   double traveled_m = 0;
   double efficiency_m3_per_s = 0;
   long scans = 0;

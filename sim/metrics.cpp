@@ -58,8 +58,22 @@ bool ExploredVolume::addPoint(const Eigen::Vector3f& p) {
 
 double ExploredVolume::volume() const { return voxel_ * voxel_ * voxel_ * double(voxels()); }
 
-SurfaceCoverage::SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, double voxel, double tolerance)
-    : voxel_(voxel), tolerance_(std::max(0.0, tolerance)) {
+LevelBands::LevelBands(const std::vector<double>& floors, double below) {
+  for (double f : floors) lower_.push_back(f - below);
+}
+
+std::size_t LevelBands::of(double z) const {
+  const auto it = std::upper_bound(lower_.begin(), lower_.end(), z);
+  return it == lower_.begin() ? 0 : std::size_t(it - lower_.begin()) - 1;
+}
+
+SurfaceCoverage::SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, double voxel, double tolerance,
+                                 const LevelBands& levels)
+    : voxel_(voxel),
+      tolerance_(std::max(0.0, tolerance)),
+      levels_(levels),
+      level_gt_(levels.size(), 0),
+      level_observed_(levels.size(), 0) {
   if (ground_truth.empty()) return;
   VoxelIndex lo = ground_truth.front(), hi = ground_truth.front();
   for (const VoxelIndex& k : ground_truth) {
@@ -77,14 +91,17 @@ SurfaceCoverage::SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, do
     state_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), 0);
   }
   for (const VoxelIndex& k : ground_truth) {
+    bool fresh;
     if (dense_) {
       std::uint8_t& s = state_[static_cast<std::size_t>(((k.z() - lo_[2]) * n_[1] + (k.y() - lo_[1])) * n_[0] +
                                                         (k.x() - lo_[0]))];
-      ground_truth_ += (s & 1) == 0;
+      fresh = (s & 1) == 0;
       s |= 1;
     } else {
-      ground_truth_ += gt_keys_.insert(packVoxel(k.x(), k.y(), k.z())).second;
+      fresh = gt_keys_.insert(packVoxel(k.x(), k.y(), k.z())).second;
     }
+    ground_truth_ += fresh;
+    if (fresh && levels_.size() > 0) ++level_gt_[levels_.of((double(k.z()) + 0.5) * voxel_)];
   }
 }
 
@@ -101,6 +118,7 @@ int SurfaceCoverage::state(long x, long y, long z) const {
 void SurfaceCoverage::observe(long x, long y, long z) {
   if (state(x, y, z) != 1) return;  // not ground truth, or observed already
   ++observed_;
+  if (levels_.size() > 0) ++level_observed_[levels_.of((double(z) + 0.5) * voxel_)];
   if (dense_)
     state_[static_cast<std::size_t>(((z - lo_[2]) * n_[1] + (y - lo_[1])) * n_[0] + (x - lo_[0]))] = 3;
   else

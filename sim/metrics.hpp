@@ -34,6 +34,21 @@ class ExploredVolume {
   std::size_t dense_count_ = 0;
 };
 
+// The level of a multi-level world (World::levels, floor heights rising) that a 0.5 m
+// voxel belongs to: the highest level whose floor lies less than `below` above the
+// voxel's centre (below the lowest floor: level 0). With below = one voxel, a deck's
+// slab and the hits on its floor count to that deck, the underside to the one below.
+class LevelBands {
+ public:
+  LevelBands() = default;
+  LevelBands(const std::vector<double>& floors, double below);
+  std::size_t size() const { return lower_.size(); }
+  std::size_t of(double z) const;  // call only when size() > 0
+
+ private:
+  std::vector<double> lower_;  // floors - below
+};
+
 // Coverage of the ground truth: |ground-truth voxels observed| / |ground-truth voxels|,
 // never above 1 by construction. A hit observes the voxel it lies in when that is
 // ground truth, otherwise the ground-truth voxels within `tolerance` of it: a surface
@@ -43,10 +58,14 @@ class ExploredVolume {
 class SurfaceCoverage {
  public:
   // `ground_truth`: groundTruthVoxels of the world at `voxel` (each once).
-  SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, double voxel, double tolerance);
+  // `levels`: the voxels are counted per level as well (groundTruthVoxels(level), ...).
+  SurfaceCoverage(const std::vector<VoxelIndex>& ground_truth, double voxel, double tolerance,
+                  const LevelBands& levels = LevelBands());
   void addPoint(const Eigen::Vector3f& p);
   std::size_t groundTruthVoxels() const { return ground_truth_; }
   std::size_t observedVoxels() const { return observed_; }
+  std::size_t groundTruthVoxels(std::size_t level) const { return level_gt_.at(level); }
+  std::size_t observedVoxels(std::size_t level) const { return level_observed_.at(level); }
   double coverage() const { return ground_truth_ > 0 ? double(observed_) / double(ground_truth_) : 0.0; }
 
  private:
@@ -54,6 +73,8 @@ class SurfaceCoverage {
   void observe(long x, long y, long z);
   double voxel_, tolerance_;
   std::size_t ground_truth_ = 0, observed_ = 0;
+  LevelBands levels_;
+  std::vector<std::size_t> level_gt_, level_observed_;
   // One state per voxel of the ground truth's index box [lo, lo + n) (see state()).
   long lo_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
   std::vector<std::uint8_t> state_;

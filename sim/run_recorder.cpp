@@ -58,6 +58,14 @@ std::string summaryToJson(const EpisodeSummary& s) {
   j["explored_out_of_bounds_m3"] = rounded(s.explored_out_of_bounds_m3, 3);
   j["observed_ground_truth_m3"] = rounded(s.observed_ground_truth_m3, 3);
   j["coverage"] = rounded(s.coverage, 5);
+  j["levels"] = nlohmann::ordered_json::array();
+  for (const LevelSummary& l : s.levels)
+    j["levels"].push_back({{"floor_z", rounded(l.floor_z, 3)},
+                           {"explored_m3", rounded(l.explored_m3, 3)},
+                           {"ground_truth_m3", rounded(l.ground_truth_m3, 3)},
+                           {"observed_ground_truth_m3", rounded(l.observed_ground_truth_m3, 3)},
+                           {"coverage", rounded(l.coverage, 5)},
+                           {"first_reached_s", rounded(l.first_reached_s, 3)}});
   j["traveled_m"] = rounded(s.traveled_m, 3);
   j["efficiency_m3_per_s"] = rounded(s.efficiency_m3_per_s, 4);
   j["scans"] = s.scans;

@@ -600,7 +600,7 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
                    std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) r.fail("", "expected a mapping of name, description, bounds, start, items");
-  r.checkKeys(root, {"name", "description", "profile", "bounds", "start", "items"}, "");
+  r.checkKeys(root, {"name", "description", "profile", "bounds", "start", "levels", "items"}, "");
 
   World w;
   w.source_path = path;
@@ -637,6 +637,19 @@ World parseWorldNodes(Reader& r, const std::string& text, const std::string& pat
   if (sx < bmin.x() || sx > bmax.x() || sy < bmin.y() || sy > bmax.y()) {
     if (!lenient_start) r.fail("start", "start pose lies outside the bounds");
     start_error = path + ": key 'start': start pose lies outside the bounds";
+  }
+
+  if (const YAML::Node lv = root["levels"]) {
+    if (!lv.IsSequence() || lv.size() == 0 || lv.size() > 64)
+      r.fail("levels", "expected a list of 1 to 64 floor heights (m), got " + describe(lv));
+    for (std::size_t i = 0; i < lv.size(); ++i) {
+      const std::string key = "levels[" + std::to_string(i) + "]";
+      const double z = r.number(lv[i], key);
+      if (z < bmin.z() || z > bmax.z()) r.fail(key, "floor height " + lv[i].Scalar() + " lies outside the bounds' z range");
+      if (!w.levels.empty() && !(z > w.levels.back() + 1.0))
+        r.fail(key, "floor heights must rise by more than 1 m from one level to the next");
+      w.levels.push_back(z);
+    }
   }
 
   const YAML::Node items = r.require(root, "items", "");

@@ -52,6 +52,9 @@ struct World {
   std::string source_path;          // the YAML file it came from
   Eigen::AlignedBox3d bounds;       // exploration bounds
   Pose start;                       // ground contact of the vehicle at the start (z on the ground)
+  // Floor heights (m, rising) of a multi-level world's drivable levels (`levels:`), for
+  // the summary's per-level figures; empty: not split by level.
+  std::vector<double> levels;
   TriangleMesh mesh;
   std::vector<WorldItem> items;     // in file order
   // Set by loadWorldForInfo only: why the start pose is invalid ("" = it is valid).

@@ -60,13 +60,15 @@ class World:
                 parts.append("%s: %s" % (k, num(v)))
         self.items.append("  - {" + ", ".join(parts) + "}\n")
 
-    def text(self, bounds, start):
+    def text(self, bounds, start, levels=None):
         out = HEADER
         out += "name: %s\n" % self.name
         out += "description: \"%s\"\n" % self.description
         out += "profile: %s\n" % self.name  # config/worlds/NAME.yaml, layered over config/base.yaml
         out += "bounds: {min: %s, max: %s}\n" % (vec(bounds[0]), vec(bounds[1]))
         out += "start: {" + ", ".join("%s: %s" % (k, num(v)) for k, v in start.items()) + "}\n"
+        if levels:  # floor tops of the drivable levels: summary.json's per-level figures
+            out += "levels: %s\n" % vec(levels)
         out += "items:\n" + "".join(self.items)
         return out
 
@@ -343,7 +345,7 @@ def garage():
                     w.add("box", "car", position=[x, y, z + 0.15], size=[1.8, 4.4, 0.75], yaw_deg=yaw)
                     w.add("box", "cabin", position=[x, y + rng.uniform(-0.3, 0.3), z + 0.9],
                           size=[1.6, 2.4, 0.55], yaw_deg=yaw)
-    return w.text(([0, 0, 0], [LX, LY, 11.0]), {"x": start[0], "y": start[1], "yaw_deg": 0})
+    return w.text(([0, 0, 0], [LX, LY, 11.0]), {"x": start[0], "y": start[1], "yaw_deg": 0}, TOP[:3])
 
 
 # --------------------------------------------------------------------------- office
@@ -481,7 +483,7 @@ def decks():
                     w.add("box", "car", position=[x, y, z + 0.15], size=[1.8, 4.4, 0.75], yaw_deg=yaw)
                     w.add("box", "cabin", position=[x, y + rng.uniform(-0.3, 0.3), z + 0.9], size=[1.6, 2.4, 0.55],
                           yaw_deg=yaw)
-    return w.text(([0, 0, 0], [LX, LY, TOP[3] + 0.1]), {"x": start[0], "y": start[1], "yaw_deg": 0})
+    return w.text(([0, 0, 0], [LX, LY, TOP[3] + 0.1]), {"x": start[0], "y": start[1], "yaw_deg": 0}, TOP[:3])
 
 
 # --------------------------------------------------------------------------- hillside

@@ -4,6 +4,7 @@ description: "Car park, 60 x 40 m: three decks 3 m apart under a roof, joined by
 profile: decks
 bounds: {min: [0, 0, 0], max: [60, 40, 9.55]}
 start: {x: 8, y: 20, yaw_deg: 0}
+levels: [0.45, 3.45, 6.45]
 items:
   - {type: slab, tag: floor0, position: [30, 20, 0.45], size: [60, 40], thickness: 0.3}
   - {type: slab, tag: floor1, position: [30, 20, 3.45], size: [60, 40], thickness: 0.3, holes: [{min: [-8, -17], max: [0.713, -13]}]}

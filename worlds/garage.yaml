@@ -4,6 +4,7 @@ description: "Multi-storey car park, 130 x 120 m, 3 parking levels under a roof 
 profile: garage
 bounds: {min: [0, 0, 0], max: [130, 120, 11]}
 start: {x: 86, y: 11, yaw_deg: 0}
+levels: [0.45, 3.95, 7.45]
 items:
   - {type: slab, tag: floor0, position: [65, 60, 0.45], size: [130, 120], thickness: 0.3}
   - {type: slab, tag: floor1, position: [65, 60, 3.95], size: [130, 120], thickness: 0.3, holes: [{min: [29, -51], max: [49, -47]}]}

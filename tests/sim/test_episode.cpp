@@ -192,6 +192,47 @@ TEST(Episode, CoverageOfARoomOnTheVoxelLatticeStaysAtMostOne) {
     EXPECT_NE(j.find(std::string("\"") + key + "\":"), std::string::npos) << key;
 }
 
+TEST(Episode, ALevelledWorldsSummaryIsSplitByLevelAndSaysWhichWereReached) {
+  // The room with `levels: [0, 1.5]` and a platform whose floor is at 1.5 m, which the
+  // circling robot never drives onto: level 0 reached at the start, level 1 never; the
+  // per-level volumes add up to the run's totals.
+  std::string yaml = kRoomYaml;
+  yaml.replace(yaml.find("items:"), 6, "levels: [0, 1.5]\nitems:");
+  yaml += "  - {type: box, position: [3, 2, 1.3], size: [3, 3, 0.2]}\n";
+  const std::string path = (fs::path(::testing::TempDir()) / ("levels_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(path) << yaml;
+  const World w = loadWorld(path);
+  CircleDriver driver;
+  EpisodeOptions o;
+  o.detector = "scripted";
+  o.out_dir = tempDir("levels");
+  const EpisodeSummary s = runEpisode(w, roomConfig(10.0), o, driver);
+  ASSERT_EQ(s.status, "timeout") << s.reason;
+  ASSERT_EQ(s.levels.size(), 2u);
+  EXPECT_EQ(s.levels[0].floor_z, 0.0);
+  EXPECT_EQ(s.levels[1].floor_z, 1.5);
+  EXPECT_EQ(s.levels[0].first_reached_s, 0.0);
+  EXPECT_TRUE(std::isnan(s.levels[1].first_reached_s));
+  double explored = 0, gt = 0, observed = 0;
+  for (const LevelSummary& l : s.levels) {
+    explored += l.explored_m3;
+    gt += l.ground_truth_m3;
+    observed += l.observed_ground_truth_m3;
+    EXPECT_GT(l.ground_truth_m3, 0.0);
+    EXPECT_GT(l.coverage, 0.0);  // the upper walls and the platform are seen from the floor
+    EXPECT_LE(l.coverage, 1.0);
+    EXPECT_NEAR(l.coverage, l.observed_ground_truth_m3 / l.ground_truth_m3, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(explored, s.explored_volume_m3);
+  EXPECT_DOUBLE_EQ(gt, s.ground_truth_volume_m3);
+  EXPECT_DOUBLE_EQ(observed, s.observed_ground_truth_m3);
+  const std::string j = readFile(o.out_dir + "/summary.json");
+  EXPECT_NE(j.find("\"first_reached_s\": null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"floor_z\": 1.5"), std::string::npos) << j;
+  // A world without levels: an empty list.
+  EXPECT_NE(summaryToJson(EpisodeSummary{}).find("\"levels\": []"), std::string::npos);
+}
+
 TEST(Episode, SummaryJsonHasTheContractKeys) {
   EpisodeSummary s;
   s.world = "w\"x";

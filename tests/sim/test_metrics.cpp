@@ -66,6 +66,39 @@ TEST(SurfaceCoverage, AFaceOnTheLatticeIsObservedFromEitherSideAndNeverOverOne) 
   EXPECT_DOUBLE_EQ(SurfaceCoverage({}, 0.5, 0.01).coverage(), 0.0);
 }
 
+TEST(LevelBands, AVoxelBelongsToTheHighestLevelWhoseFloorIsLessThanBelowAboveIt) {
+  const LevelBands b({0.45, 3.95, 7.45}, 0.5);
+  EXPECT_EQ(b.size(), 3u);
+  EXPECT_EQ(b.of(-3.0), 0u);  // below the lowest floor: level 0
+  EXPECT_EQ(b.of(0.25), 0u);
+  EXPECT_EQ(b.of(3.25), 0u);  // deck 0's space under the slab
+  EXPECT_EQ(b.of(3.45), 1u);  // exactly `below` under deck 1's floor: deck 1
+  EXPECT_EQ(b.of(3.75), 1u);  // the voxel holding deck 1's floor hits
+  EXPECT_EQ(b.of(7.25), 2u);
+  EXPECT_EQ(b.of(50.0), 2u);
+}
+
+TEST(SurfaceCoverage, CountsPerLevelAddUpToTheTotals) {
+  // Ground truth: a column of voxels z = -1 .. 9 (centres -0.25 .. 4.75); levels at 0 and 3
+  // with below 0.5: centres < 2.5 are level 0 (6 voxels), the rest level 1 (5).
+  std::vector<VoxelIndex> gt;
+  for (long z = -1; z <= 9; ++z) gt.emplace_back(0, 0, z);
+  gt.emplace_back(0, 0, 4);  // listed twice: counted once
+  SurfaceCoverage cov(gt, 0.5, 0.001, LevelBands({0.0, 3.0}, 0.5));
+  EXPECT_EQ(cov.groundTruthVoxels(0), 6u);
+  EXPECT_EQ(cov.groundTruthVoxels(1), 5u);
+  EXPECT_EQ(cov.groundTruthVoxels(0) + cov.groundTruthVoxels(1), cov.groundTruthVoxels());
+  cov.addPoint(Eigen::Vector3f(0.2f, 0.2f, 0.2f));  // z voxel 0: level 0
+  cov.addPoint(Eigen::Vector3f(0.2f, 0.2f, 2.6f));  // z voxel 5 (centre 2.75): level 1
+  cov.addPoint(Eigen::Vector3f(0.2f, 0.2f, 2.7f));  // the same voxel again
+  cov.addPoint(Eigen::Vector3f(0.2f, 0.2f, 4.9f));  // z voxel 9: level 1
+  EXPECT_EQ(cov.observedVoxels(0), 1u);
+  EXPECT_EQ(cov.observedVoxels(1), 2u);
+  EXPECT_EQ(cov.observedVoxels(), 3u);
+  // Without levels nothing is split.
+  EXPECT_THROW(SurfaceCoverage(gt, 0.5, 0.001).groundTruthVoxels(0), std::out_of_range);
+}
+
 TEST(ExploredVolume, NegativeCoordinatesFloorNotTruncate) {
   ExploredVolume ev;
   ev.addPoint({-0.1f, 0.1f, 0.1f});  // voxel -1

@@ -57,6 +57,12 @@ TEST(World, LoadsTheTinyFixture) {
   EXPECT_NEAR(w.items[2].bounds.max().z(), 4 * std::tan(10 * M_PI / 180), 1e-5);
 }
 
+TEST(World, LevelsAreTheFloorHeightsGiven) {
+  EXPECT_TRUE(loadWorld(writeWorld("no_levels", withItems(""))).levels.empty());
+  const World w = loadWorld(writeWorld("levels", withItems("") + "levels: [0, 1.5, 3]\n"));
+  EXPECT_EQ(w.levels, (std::vector<double>{0, 1.5, 3}));
+}
+
 TEST(World, PositionYawAndBoxConvention) {
   const World w = loadWorld(writeWorld("yaw", withItems(
       "  - {type: box, position: [5, 2, 0.5], size: [4, 1, 2], yaw_deg: 90}\n")));
@@ -284,6 +290,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"malformed", std::string(kHeader) + "items: [ {type: box\n", {"malformed YAML", "line"}},
         BadCase{"not_a_map", "- 1\n- 2\n", {"expected a mapping"}},
         BadCase{"unknown_top_key", withItems("") + "gravity: 9.8\n", {"key 'gravity'", "unknown key"}},
+        BadCase{"levels_not_a_list", withItems("") + "levels: 0.45\n", {"key 'levels'", "expected a list"}},
+        BadCase{"levels_not_rising", withItems("") + "levels: [0, 2.5, 2.9]\n",
+                {"key 'levels[2]'", "must rise by more than 1 m"}},
+        BadCase{"levels_outside_bounds", withItems("") + "levels: [0, 5]\n",
+                {"key 'levels[1]'", "outside the bounds"}},
+        BadCase{"levels_not_numbers", withItems("") + "levels: [0, high]\n",
+                {"key 'levels[1]'", "expected a number"}},
         BadCase{"unknown_item_key", withItems("  - {type: box, size: [1, 1, 1], colour: red}\n"),
                 {kItem1, "key 'colour'", "unknown key"}},
         BadCase{"duplicate_key", withItems("  - {type: box, size: [1, 1, 1], size: [2, 2, 2]}\n"),
