@@ -170,49 +170,70 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   // Column extent in z (voxel indices): surfaces with their top in
   // [ref_z - search_down, ref_z + search_up], plus vehicle_height above for clearance.
   const long kz0 = long(std::floor(f * (ref_z - P.search_down - cell_)));
-  const long kz1 = long(std::floor(f * (ref_z + P.search_up + P.vehicle_height + cell_)));
+  // The cone (search_up_far) needs the robot's position: without one the band is flat.
+  const double up_far = standing ? std::max(P.search_up, P.search_up_far) : P.search_up;
+  const long kz1 = long(std::floor(f * (ref_z + up_far + P.vehicle_height + cell_)));
   const int nz = int(kz1 - kz0 + 1);
   fillColumns(map, kz0, nz);
 
   // Per column: the surface nearest ref_z among occupied voxels with known free just above,
   // preferring those with vehicle_height of clearance (so a table top or the slab of the
   // floor above is not taken for the floor under the robot).
-  const double zlo = ref_z - P.search_down, zhi = ref_z + P.search_up;
+  const double zlo = ref_z - P.search_down;
   const long kob0 = long(std::floor(f * (ref_z + P.obstacle_height))) - kz0;
   const long kob1 = long(std::floor(f * (ref_z + P.vehicle_height))) - kz0;
+  const double tan_cone = std::tan(P.max_slope_deg * kPi / 180.0);
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
       const std::uint8_t* col = &column_[(std::size_t(iy) * nx_ + ix) * nz];
+      // The cone above the flat band (search_up_far): farther columns may hold a surface
+      // higher up, reachable up a slope. Only a fallback: used where the flat band found no
+      // surface, and never where an occupied voxel at the vehicle's level makes the column
+      // an obstacle (a trunk or a wall whose top lies within the cone stays an obstacle).
+      double cone_hi = -1e300;
+      if (up_far > P.search_up) {
+        const double r = (cellCentre(ix, iy) - *standing).norm();
+        cone_hi = ref_z + std::min(r * tan_cone, up_far);
+      }
+      const double zhi = ref_z + P.search_up;
       SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
       int occ_above = nz;  // lowest occupied voxel index seen above the current one
       double best_d = 1e300, best_any_d = 1e300;
-      int best = -1, best_any = -1;
-      double best_clear = 0.0, best_any_clear = 0.0;
+      int best = -1, best_any = -1, cone = -1, cone_any = -1;
+      double best_clear = 0.0, best_any_clear = 0.0, cone_clear = 0.0, cone_any_clear = 0.0;
       for (int k = nz - 1; k >= 0; --k) {
         if (col[k] == kFree) continue;
         if (k + 1 < nz && col[k + 1] == kFree) {
           const double top = double(kz0 + k + 1) * cell_;
+          const double clear = double(occ_above - (k + 1)) * cell_;
           if (top >= zlo && top <= zhi) {
-            const double clear = double(occ_above - (k + 1)) * cell_;
             const double d = std::abs(top - ref_z);
             if (clear >= P.vehicle_height && d < best_d) best_d = d, best = k, best_clear = clear;
             if (d < best_any_d) best_any_d = d, best_any = k, best_any_clear = clear;
+          } else if (top > zhi && top <= cone_hi) {  // downward scan: the last one is the lowest
+            if (clear >= P.vehicle_height) cone = k, cone_clear = clear;
+            cone_any = k, cone_any_clear = clear;
           }
         }
         if (col[k] == kOcc) occ_above = k;
       }
       if (best < 0) best = best_any, best_clear = best_any_clear;
-      if (best >= 0) {
-        c.known = true;
-        c.inferred = col[best] != kOcc;
-        c.z = float(double(kz0 + best + 1) * cell_);
-        c.clearance = float(best_clear);
-      } else {
+      if (best < 0) {
         for (long k = std::max(kob0, 0L); k <= std::min(kob1, long(nz - 1)); ++k)
           if (col[k] == kOcc) {
             c.obstacle = true;
             break;
           }
+        if (!c.obstacle) {
+          best = cone >= 0 ? cone : cone_any;
+          best_clear = cone >= 0 ? cone_clear : cone_any_clear;
+        }
+      }
+      if (best >= 0) {
+        c.known = true;
+        c.inferred = col[best] != kOcc;
+        c.z = float(double(kz0 + best + 1) * cell_);
+        c.clearance = float(best_clear);
       }
     }
 

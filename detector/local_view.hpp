@@ -38,6 +38,17 @@ struct TerrainParams {
                                     // beside a jamb read 1.80 m refused the body there (logged);
                                     // corridor, 10 seeds: coverage Ada 0.893 -> 0.920, DSVP 0.927 -> 0.955
   double search_up = 1.5;           // m above the reference level to look for a surface
+  // m; 0 (default): the flat band. Above search_up, farther from the robot, the upward
+  // band may follow the steepest drivable slope: where the flat band finds no surface and
+  // the column is no obstacle (no occupied voxel at the vehicle's level: a trunk or a wall
+  // whose top is in reach stays one), a surface up to r tan(max_slope_deg), at most
+  // search_up_far, above the reference level is taken (r: the column's distance from
+  // the robot; a surface higher than that cannot be reached by driving there). Our option,
+  // off: on the hillside's 20 deg slope it took the robot over the crest in 5 of 6 runs
+  // (1800 s, seeds 1-3: coverage 0.99 against 0.75-0.91 off, 1 of 6 over the crest), but
+  // in the forest it cost Ada coverage in all 5 seeds (mean 0.951 -> 0.919; DSVP 0.946 ->
+  // 0.943), the Table I world (README, Known limits).
+  double search_up_far = 0.0;
   double search_down = 2.0;         // m below the reference level to look for a surface
   double window_margin = 5.0;       // m beyond the detector window that the view covers
   double slope_radius = 0.9;        // m; plane-fit neighbourhood for the slope (averages out
@@ -58,6 +69,7 @@ struct TerrainParams {
     v("max_step", max_step);
     v("tall_neighbour_is_step", tall_neighbour_is_step);
     v("search_up", search_up);
+    v("search_up_far", search_up_far);
     v("search_down", search_down);
     v("window_margin", window_margin);
     v("slope_radius", slope_radius);

@@ -92,6 +92,45 @@ TEST(LocalView, FindsTheFloorUnderTheRobotNotTheCeilingOrTheFloorAbove) {
   EXPECT_FALSE(d.surfaceHeight(10.0, 0.0).has_value());  // outside the area
 }
 
+TEST(LocalView, TheSlopeConeFindsHigherGroundFartherAwayButNoWallTop) {
+  // Flat ground at 0 under the robot (x < 3); a plateau whose top is 2.7 m up from x = 8
+  // (its face unseen: no ground between x = 3 and 8), and a wall 3 m high at y = 3..3.6
+  // across it, open above. Flat band (1.5 m): the plateau is unknown. With the cone
+  // (search_up_far 4): at 8 m it may rise 8 tan 25 = 3.7 m, so the plateau is ground at
+  // 2.7; the wall's top is within reach too but the wall stays an obstacle; and a second
+  // plateau 2.7 m up only 2.5-4 m away (4 tan 25 = 1.9 m) is not taken.
+  OccupancyMap m(params(0.3));
+  fill(m, {-4, -2, -0.3}, {3, 8, 0}, true);
+  fill(m, {-4, -2, 0}, {3, 8, 3}, false);
+  fill(m, {8, -4, 2.4}, {12, 8, 2.7}, true);
+  fill(m, {8, -4, 2.7}, {12, 8, 5}, false);
+  fill(m, {8, 3, 0}, {12, 3.6, 3.0}, true);  // the wall (its top at 3.0, free above)
+  fill(m, {8, 3, 3.0}, {12, 3.6, 5}, false);
+  fill(m, {-1, -4, 2.4}, {1, -2.5, 2.7}, true);  // the near plateau, 2.5-4 m from the robot
+  fill(m, {-1, -4, 2.7}, {1, -2.5, 5}, false);
+  const Eigen::Vector2d robot(0, 0);
+  TerrainParams flat;
+  LocalView f(flat);
+  f.build(m, rect(-4, -4, 12, 8), 0.0, robot);
+  EXPECT_FALSE(f.surfaceHeight(10.0, 0.0).has_value());
+  TerrainParams tp;
+  tp.search_up_far = 4.0;
+  LocalView v(tp);
+  v.build(m, rect(-4, -4, 12, 8), 0.0, robot);
+  ASSERT_TRUE(v.surfaceHeight(10.0, 0.0).has_value());
+  EXPECT_NEAR(*v.surfaceHeight(10.0, 0.0), 2.7, 1e-6);
+  EXPECT_TRUE(v.cell(10.0, 0.0)->traversable);
+  EXPECT_NEAR(*v.surfaceHeight(1.0, 0.0), 0.0, 1e-6);  // the robot's ground as before
+  const SurfaceCell* wall = v.cell(10.0, 3.3);
+  ASSERT_NE(wall, nullptr);
+  EXPECT_TRUE(wall->obstacle);
+  EXPECT_FALSE(wall->known);
+  EXPECT_FALSE(v.surfaceHeight(0.0, -3.5).has_value());  // the near plateau: out of the cone
+  // Without the robot's position there is no cone: the flat band.
+  v.build(m, rect(-4, -4, 12, 8), 0.0);
+  EXPECT_FALSE(v.surfaceHeight(10.0, 0.0).has_value());
+}
+
 TEST(LocalView, LowOverhangIsNotTraversable) {
   OccupancyMap m(params(0.25));
   fill(m, {-5, -5, -0.25}, {5, 5, 0}, true);
@@ -549,13 +588,15 @@ TEST(LocalView, EmptyAreaAndEmptyMap) {
 // the tree) gives the very view a rebuild gives: scans of a room with tables and a
 // raised platform, the area moving with the robot, its level changing, and direct edits.
 TEST(LocalView, IncrementalBuildMatchesARebuild) {
-  for (const double res : {0.3, 0.35}) {
+  for (const double res : {0.3, 0.35, -0.3}) {  // negative: 0.3 m with the slope cone
+    const double cone = res < 0 ? 4.0 : 0.0;
     std::mt19937 rng(5);
     std::vector<testing::Box> boxes = testing::boxRoom(24, 16, 2.7, 6, rng);
     boxes.push_back({{-4, -3, 0}, {-1, 1, 0.9}});   // a platform to stand on (ref_z 0.9)
     boxes.push_back({{3, 2, 0.7}, {4.5, 3, 0.75}});  // a table top
-    OccupancyMap m(params(res));
+    OccupancyMap m(params(std::abs(res)));
     TerrainParams tp;
+    tp.search_up_far = cone;
     LocalView inc(tp);
     tp.incremental = false;
     LocalView full(tp);
