@@ -606,11 +606,10 @@ struct ExplorationPlanner::Impl {
       }
       refused_reach.assign(static_cast<size_t>(graph.size()), 0);
       std::vector<int> todo;
-      for (const PathStart& s : st)
-        if (!refused_reach[static_cast<size_t>(s.node)]) refused_reach[static_cast<size_t>(s.node)] = 1, todo.push_back(s.node);
       const auto visit = [&](int v) {
         if (!refused_reach[static_cast<size_t>(v)]) refused_reach[static_cast<size_t>(v)] = 1, todo.push_back(v);
       };
+      for (const PathStart& s : st) visit(s.node);
       while (!todo.empty()) {
         const int u = todo.back();
         todo.pop_back();
