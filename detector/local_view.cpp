@@ -179,7 +179,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   // Per column: the surface nearest ref_z among occupied voxels with known free just above,
   // preferring those with vehicle_height of clearance (so a table top or the slab of the
   // floor above is not taken for the floor under the robot).
-  const double zlo = ref_z - P.search_down;
+  const double zlo = ref_z - P.search_down, zhi = ref_z + P.search_up;
   const long kob0 = long(std::floor(f * (ref_z + P.obstacle_height))) - kz0;
   const long kob1 = long(std::floor(f * (ref_z + P.vehicle_height))) - kz0;
   const double tan_cone = std::tan(P.max_slope_deg * kPi / 180.0);
@@ -195,7 +195,6 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
         const double r = (cellCentre(ix, iy) - *standing).norm();
         cone_hi = ref_z + std::min(r * tan_cone, up_far);
       }
-      const double zhi = ref_z + P.search_up;
       SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
       int occ_above = nz;  // lowest occupied voxel index seen above the current one
       double best_d = 1e300, best_any_d = 1e300;

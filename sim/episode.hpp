@@ -14,10 +14,10 @@
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
-#include <limits>
 #include <string>
 #include <vector>
 

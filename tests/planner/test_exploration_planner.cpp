@@ -485,14 +485,21 @@ TEST(ExplorationPlanner, ARobotThatNeverMovedIsNotComplete) {
   EXPECT_EQ(q.statusReason(), "no frontier left");
 }
 
-TEST(ExplorationPlanner, BoxedInWithFrontiersLeftIsStuckNotComplete) {
-  // As below (it drove 4 m, a frontier is left on an island it cannot reach), but the
-  // view refuses every edge out of the robot's spot (pressed against a wall: its tree
-  // is the root alone): stuck after stuck_time, not complete.
+// A planner whose first window (robot at the origin) had a frontier 4 m east: the
+// robot then drives there (the tests below place it at (4, 0)).
+ExplorationPlanner goingFourMetresEast() {
   WindowBuilder b;
   b.frontier(b.chain(b.add(0, 0, -1), 4, 0), 10.0);
   ExplorationPlanner p = makePlanner();
   update(p, b.w, at(0, 0), 0.0);
+  return p;
+}
+
+TEST(ExplorationPlanner, BoxedInWithFrontiersLeftIsStuckNotComplete) {
+  // As below (it drove 4 m, a frontier is left on an island it cannot reach), but the
+  // view refuses every edge out of the robot's spot (pressed against a wall: its tree
+  // is the root alone): stuck after stuck_time, not complete.
+  ExplorationPlanner p = goingFourMetresEast();
   const EdgeCheck boxed = [](const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
     return (a - node(4, 0)).head<2>().norm() > 0.1 && (c - node(4, 0)).head<2>().norm() > 0.1;
   };
@@ -512,10 +519,7 @@ TEST(ExplorationPlanner, BoxedInWithFrontiersLeftIsStuckNotComplete) {
 TEST(ExplorationPlanner, UnreachableFrontiersLeftAfterMovingEndComplete) {
   // Explored its own part (it drove 4 m); a frontier remains on a roadmap island
   // it cannot reach: complete after stuck_time, and the reason says what is left.
-  WindowBuilder b;
-  b.frontier(b.chain(b.add(0, 0, -1), 4, 0), 10.0);
-  ExplorationPlanner p = makePlanner();
-  update(p, b.w, at(0, 0), 0.0);
+  ExplorationPlanner p = goingFourMetresEast();
   WindowBuilder c;
   c.chain(c.add(4, 0, -1), 0, 0);
   c.frontier(c.chain(c.add(20, 0, -1), 22, 0), 50.0);
@@ -535,10 +539,7 @@ TEST(ExplorationPlanner, FrontiersBeyondARefusedEdgeEndStuckNotComplete) {
   // behind an edge the view refuses when the path is checked (a door the tree passed
   // and the body check, with what the robot saw since, does not): the planner removes
   // that edge, nothing is reachable, and the run is stuck ("blocked"), not complete.
-  WindowBuilder b;
-  b.frontier(b.chain(b.add(0, 0, -1), 4, 0), 10.0);
-  ExplorationPlanner p = makePlanner();
-  update(p, b.w, at(0, 0), 0.0);
+  ExplorationPlanner p = goingFourMetresEast();
   WindowBuilder c;
   const int seven = c.chain(c.add(4, 0, -1), 7, 0);
   c.frontier(seven, 40.0);
@@ -557,8 +558,7 @@ TEST(ExplorationPlanner, FrontiersBeyondARefusedEdgeEndStuckNotComplete) {
   EXPECT_EQ(p.frontierCounts().reachable, 0);
   EXPECT_EQ(p.frontierCounts().behind_refused, 2);
   // With the edge passing, the same planner keeps its goal beyond it all that time.
-  ExplorationPlanner q = makePlanner();
-  update(q, b.w, at(0, 0), 0.0);
+  ExplorationPlanner q = goingFourMetresEast();
   update(q, c.w, at(4, 0), 10.0);
   for (double u = 10.5; u < t; u += 0.5) update(q, WindowResult{}, at(4, 0), u);
   EXPECT_EQ(q.status(), PlannerStatus::Exploring) << q.statusReason();
