@@ -462,14 +462,21 @@ bool LocalView::bodyValid(const Eigen::Vector2d& q, const Eigen::Vector2d& u) co
   // A cell counts when its centre is inside: an occupied voxel holds its surface
   // anywhere within it, so its centre is the unbiased estimate of where the surface is.
   int good = 0;
+  bool deferred = false;  // obstacle columns left to the fine obstacles
   for (long iy = y0; iy <= y1; ++iy)
     for (long ix = x0; ix <= x1; ++ix) {
-      const Eigen::Vector2d d = cellCentre(int(ix), int(iy)) - q;
+      const Eigen::Vector2d centre = cellCentre(int(ix), int(iy));
+      const Eigen::Vector2d d = centre - q;
       if (!(std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw)) continue;
       const SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
+      if (c.obstacle && fine_walls_ && fine_ && fine_walls_(centre.array() - 0.5 * cell_, centre.array() + 0.5 * cell_)) {
+        deferred = true;
+        continue;
+      }
       if (c.obstacle || (c.known && !c.traversable)) return false;
       good += c.known;
     }
+  if (deferred && fine_(q, u, hl, hw)) return false;
   return good > 0;
 }
 

@@ -94,6 +94,9 @@ struct SurfaceCell {
 using FineObstacles =
     std::function<bool(const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw)>;
 
+// Whether the fine obstacles hold one within the axis-aligned box lo..hi (x,y).
+using FineCover = std::function<bool(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi)>;
+
 class LocalView {
  public:
   LocalView(const TerrainParams& params = {}) : params_(params) {}
@@ -101,6 +104,9 @@ class LocalView {
   // Edges are also checked against these (the body swept along the edge): at 0.3 m
   // voxels the view alone cannot tell an 0.8 m doorway from a 0.5 m one.
   void setFineObstacles(FineObstacles f) { fine_ = std::move(f); }
+  // With this too, an obstacle column that holds fine obstacles is left to them: the body
+  // check reads them where it would read the column's centre (ObstacleGridParams::walls).
+  void setFineWalls(FineCover f) { fine_walls_ = std::move(f); }
 
   // Rebuild over `area` (x,y) around the reference height ref_z (the robot's ground contact).
   // `standing`: where the robot stands, if it does: the known cells under its footprint
@@ -147,6 +153,7 @@ class LocalView {
  private:
   TerrainParams params_;
   FineObstacles fine_;
+  FineCover fine_walls_;
   Rect area_;
   double cell_ = 0.3;
   double inv_cell_ = 1.0 / 0.3;

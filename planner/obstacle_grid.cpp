@@ -8,6 +8,9 @@ namespace explore {
 
 ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds) : p_(params) {
   if (!(p_.cell > 0.0)) throw std::invalid_argument("obstacle grid: cell must be > 0");
+  if (p_.walls != "cell" && p_.walls != "points")
+    throw std::invalid_argument("obstacle grid: walls must be cell or points");
+  points_ = p_.walls == "points";
   origin_ = bounds.min;
   nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / p_.cell)));
   ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / p_.cell)));
@@ -28,6 +31,35 @@ void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
   Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
   c.zmin = std::min(c.zmin, p.z());
   c.zmax = std::max(c.zmax, p.z());
+  // The point's place within the cell, rounded outwards to 1/255 of it.
+  const double fx = std::clamp((p.x() - origin_.x()) / p_.cell - ix, 0.0, 1.0) * 255.0;
+  const double fy = std::clamp((p.y() - origin_.y()) / p_.cell - iy, 0.0, 1.0) * 255.0;
+  const auto lo = [](double f) { return static_cast<std::uint8_t>(std::floor(f)); };
+  const auto hi = [](double f) { return static_cast<std::uint8_t>(std::min(255.0, std::ceil(f))); };
+  const float h = static_cast<float>(p_.obstacle_height);
+  if (p.z() > c.zmin + h) {
+    c.high.add(lo(fx), hi(fx), lo(fy), hi(fy));
+  } else {
+    c.low.add(lo(fx), hi(fx), lo(fy), hi(fy));
+    c.low_zmax = std::max(c.low_zmax, p.z());
+  }
+  if (c.low_zmax > c.zmin + h) {  // zmin fell: some of `low` now rise above it
+    c.high.add(c.low);
+    c.low = Extent{};
+    c.low_zmax = -1e30f;
+  }
+}
+
+ObstacleGrid::Box ObstacleGrid::boxOf(int ix, int iy, const Cell& c) const {
+  const Eigen::Vector2d corner = origin_ + Eigen::Vector2d(ix * p_.cell, iy * p_.cell);
+  if (!points_ || c.high.empty()) {
+    const double h = 0.5 * p_.cell;
+    return {corner + Eigen::Vector2d(h, h), Eigen::Vector2d(h, h)};
+  }
+  const double k = p_.cell / 255.0;
+  const Eigen::Vector2d lo = corner + k * Eigen::Vector2d(c.high.x0, c.high.y0);
+  const Eigen::Vector2d hi = corner + k * Eigen::Vector2d(c.high.x1, c.high.y1);
+  return {0.5 * (lo + hi), 0.5 * (hi - lo)};
 }
 
 void ObstacleGrid::insert(const Scan& scan, double ground_z) {
@@ -69,10 +101,45 @@ bool ObstacleGrid::anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u,
   const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((c.y() + ey - origin_.y()) / p_.cell)));
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix) {
-      if (!isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix])) continue;
-      const Eigen::Vector2d d = origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell) - c;
-      if (std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw) return true;
+      const Cell& cell = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+      if (!isObstacle(cell)) continue;
+      if (!points_) {
+        const Eigen::Vector2d d = origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell) - c;
+        if (std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw) return true;
+        continue;
+      }
+      // The points' box against the rectangle: they overlap unless an axis of either
+      // separates them (strictly inside, as a centre is read above).
+      const Box b = boxOf(ix, iy, cell);
+      const Eigen::Vector2d d = b.centre - c;
+      if (std::abs(d.x()) >= ex + b.half.x() || std::abs(d.y()) >= ey + b.half.y()) continue;
+      if (std::abs(d.dot(u)) >= hl + b.half.x() * std::abs(u.x()) + b.half.y() * std::abs(u.y())) continue;
+      if (std::abs(d.dot(v)) >= hw + b.half.x() * std::abs(v.x()) + b.half.y() * std::abs(v.y())) continue;
+      return true;
     }
+  return false;
+}
+
+void ObstacleGrid::boxesNear(const Eigen::Vector2d& p, double radius, std::vector<Box>& out) const {
+  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - radius - origin_.x()) / p_.cell)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - radius - origin_.y()) / p_.cell)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + radius - origin_.x()) / p_.cell)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + radius - origin_.y()) / p_.cell)));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const Cell& cell = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+      if (isObstacle(cell)) out.push_back(boxOf(ix, iy, cell));
+    }
+}
+
+bool ObstacleGrid::anyCellIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
+  const int x0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / p_.cell)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / p_.cell)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - origin_.x()) / p_.cell)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() - origin_.y()) / p_.cell)));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix])) return true;
   return false;
 }
 

@@ -8,7 +8,9 @@
 // low bushes.
 #include "detector/types.hpp"
 
+#include <algorithm>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace explore {
@@ -24,6 +26,14 @@ struct ObstacleGridParams {
   double band_above = 1.0;        // m above the robot's ground: the vehicle's height (overhangs
                                   // higher than this do not touch it)
   double max_range = 12.0;        // m; farther points are not inserted (only the neighbourhood matters)
+  // Where an obstacle cell's obstacle lies. "cell": at the cell (its centre for the
+  // planner's body check, the whole cell for the safety layer), as before. "points": the
+  // bounding box of its points that rise above the cell's lowest point by more than
+  // obstacle_height (the wall's face, not the floor in front of it), and the 2.5D view's
+  // obstacle columns that hold such cells are left to them (the body check, the safety
+  // layer). Our option, off: a door frame falls anywhere within its 0.1 m cell and its
+  // 0.3 m view column, so an 0.8 m door read 0.5-0.7 m wide (issue 13's office).
+  std::string walls = "cell";
 
   template <class V>
   void visit(V& v) {
@@ -32,6 +42,7 @@ struct ObstacleGridParams {
     v("band_below", band_below);
     v("band_above", band_above);
     v("max_range", max_range);
+    v("walls", walls);
   }
 };
 
@@ -53,16 +64,45 @@ class ObstacleGrid {
   // FineObstacles).
   bool anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) const;
   double cellSize() const { return p_.cell; }
+  bool pointWalls() const { return points_; }
+  // An obstacle, where it lies (ObstacleGridParams::walls): the box centre and half sizes.
+  struct Box {
+    Eigen::Vector2d centre;
+    Eigen::Vector2d half;
+  };
+  // The obstacles whose cells lie within the square of half-size `radius` around p.
+  void boxesNear(const Eigen::Vector2d& p, double radius, std::vector<Box>& out) const;
+  // Whether an obstacle cell lies within the axis-aligned box lo..hi (its cell overlaps).
+  bool anyCellIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
 
  private:
+  // Extents within the cell in 1/255 of its size (lo rounded down, hi up): empty while lo > hi.
+  struct Extent {
+    std::uint8_t x0 = 255, x1 = 0, y0 = 255, y1 = 0;
+    bool empty() const { return x0 > x1; }
+    void add(std::uint8_t qx0, std::uint8_t qx1, std::uint8_t qy0, std::uint8_t qy1) {
+      x0 = std::min(x0, qx0), x1 = std::max(x1, qx1), y0 = std::min(y0, qy0), y1 = std::max(y1, qy1);
+    }
+    void add(const Extent& e) {
+      if (!e.empty()) add(e.x0, e.x1, e.y0, e.y1);
+    }
+  };
   struct Cell {
     float zmin = 1e30f;
     float zmax = -1e30f;
+    // Points more than obstacle_height above zmin (always: a point in `low` that is is
+    // moved with all of `low` into `high`, so `high` holds every one, plus some lower).
+    Extent high;
+    Extent low;               // the others
+    float low_zmax = -1e30f;  // highest point in `low`
   };
   bool index(double x, double y, int& ix, int& iy) const;
   bool isObstacle(const Cell& c) const { return c.zmax - c.zmin > p_.obstacle_height; }
 
+  Box boxOf(int ix, int iy, const Cell& c) const;
+
   ObstacleGridParams p_;
+  bool points_ = false;
   Eigen::Vector2d origin_;
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;

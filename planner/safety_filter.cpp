@@ -22,7 +22,14 @@ SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body)
 
 void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius) {
   cells_.clear();
-  if (grid) {
+  boxes_.clear();
+  const bool points = grid && grid->pointWalls();
+  if (grid && points) {
+    thread_local std::vector<ObstacleGrid::Box> found;
+    found.clear();
+    grid->boxesNear(p, radius, found);
+    for (const auto& b : found) boxes_.emplace_back(b.centre.x(), b.centre.y(), b.half.x(), b.half.y());
+  } else if (grid) {
     scratch_.clear();
     grid->obstaclesNear(p, radius, scratch_);
     for (const auto& c : scratch_) cells_.emplace_back(c.x(), c.y(), 0.5 * grid->cellSize());
@@ -38,6 +45,8 @@ void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const
     for (int ix = x0; ix <= x1; ++ix)
       if (view.at(ix, iy).obstacle) {
         const Eigen::Vector2d c = view.cellCentre(ix, iy);
+        // A column whose raw hits are in the grid is there, to the point.
+        if (points && grid->anyCellIn(c.array() - 0.5 * s, c.array() + 0.5 * s)) continue;
         cells_.emplace_back(c.x(), c.y(), p_.view_cell_extent * 0.5 * s);
       }
 }
@@ -46,7 +55,21 @@ double SafetyFilter::nearestGap(const Eigen::Vector2d& p, double yaw) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   double best = kInf;
   for (const auto& cell : cells_) best = std::min(best, gap(cell, p, c, s));
+  for (const auto& box : boxes_) best = std::min(best, boxGap(box, p, c, s));
   return best;
+}
+
+double SafetyFilter::boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p, double c, double s) const {
+  // Separating axes of the two rectangles (the body's and the box's): the largest
+  // separation is the gap where a face is nearest (a wall's face: exact), less than the
+  // distance where corners are; when they overlap, minus the smallest penetration.
+  const double dx = box.x() - p.x(), dy = box.y() - p.y(), hx = box.z(), hy = box.w();
+  const double hl = 0.5 * body_.length, hw = 0.5 * body_.width, ac = std::abs(c), as = std::abs(s);
+  const double su = std::abs(c * dx + s * dy) - (hl + hx * ac + hy * as);
+  const double sv = std::abs(-s * dx + c * dy) - (hw + hx * as + hy * ac);
+  const double sx = std::abs(dx) - (ac * hl + as * hw + hx);
+  const double sy = std::abs(dy) - (as * hl + ac * hw + hy);
+  return std::max(std::max(su, sv), std::max(sx, sy));
 }
 
 double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {
@@ -95,10 +118,17 @@ double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const Veloc
     if (cell.x() >= lo.x() - reach && cell.x() <= hi.x() + reach && cell.y() >= lo.y() - reach &&
         cell.y() <= hi.y() + reach)
       near.push_back(&cell);
+  thread_local std::vector<const Eigen::Vector4d*> near_boxes;
+  near_boxes.clear();
+  for (const auto& box : boxes_)
+    if (box.x() >= lo.x() - reach && box.x() <= hi.x() + reach && box.y() >= lo.y() - reach &&
+        box.y() <= hi.y() + reach)
+      near_boxes.push_back(&box);
   double best = kInf;
   for (const Eigen::Vector3d& q : poses) {
     const double cy = std::cos(q.z()), sy = std::sin(q.z());
     for (const Eigen::Vector3d* cell : near) best = std::min(best, gap(*cell, q.head<2>(), cy, sy));
+    for (const Eigen::Vector4d* box : near_boxes) best = std::min(best, boxGap(*box, q.head<2>(), cy, sy));
     if (best < floor) break;  // below what any use of the margin needs
   }
   return best;
@@ -116,7 +146,7 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
     const double vmax = std::max({body_.max_speed, std::abs(speed_), std::abs(desired.forward)});
     const double reach = vmax * p_.hold_s + vmax * vmax / (2.0 * a) + p_.step_s * vmax;
     gather(view, grid, p, half_diag_ + p_.clearance + reach + 0.25);
-    if (!cells_.empty()) {
+    if (!cells_.empty() || !boxes_.empty()) {
       const double now = nearestGap(p, robot.yaw);
       // Already closer than the clearance (a narrow passage, or the view changed):
       // anything that brings the body no more than `tolerance` closer still goes, but

@@ -104,6 +104,9 @@ class SafetyFilter {
   double nearestGap(const Eigen::Vector2d& p, double yaw) const;
   // Gap between the square cell (x, y, half size) and the body at p, heading (cos, sin).
   double gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
+  // Gap between the axis-aligned box (x, y, half sizes) and the body (ObstacleGridParams::walls
+  // "points").
+  double boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
 
   SafetyParams p_;
   SafetyBody body_;
@@ -114,6 +117,7 @@ class SafetyFilter {
   double stopped_for_ = 0.0;            // s at a forced stop with a motion wanted
   double escape_left_ = 0.0;            // s of an escape motion still to go
   std::vector<Eigen::Vector3d> cells_;  // obstacle cells near the robot: x, y, half size (scratch)
+  std::vector<Eigen::Vector4d> boxes_;  // obstacles as boxes ("points" walls): x, y, half sizes (scratch)
   std::vector<Eigen::Vector2d> scratch_;
   SafetyStats stats_;
 };

@@ -49,6 +49,8 @@ class ExplorationAutonomy : public Autonomy {
     view_.setFineObstacles([this](const Eigen::Vector2d& q, const Eigen::Vector2d& u, double hl, double hw) {
       return grid_.anyInRect(q, u, hl, hw);
     });
+    if (grid_.pointWalls())
+      view_.setFineWalls([this](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) { return grid_.anyCellIn(lo, hi); });
   }
 
   std::optional<WindowRecord> plan(const PlanningInput& in) override {

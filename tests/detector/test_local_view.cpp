@@ -273,6 +273,39 @@ TEST(LocalView, FineObstaclesBlockEdgesTheVoxelsMiss) {
   EXPECT_TRUE(v.edgeTraversable({0, -2, 0.75}, {0, -0.5, 0.75}));
 }
 
+TEST(LocalView, WithFineWallsADoorIsAsWideAsItsJambsNotItsVoxels) {
+  // A wall across x in [2.7, 3.0) at 0.3 m voxels with a door whose jambs' faces are at
+  // y = -0.02 and -0.02 + width: the voxels holding them ([-0.3, 0) and [0.6, 0.9)) are
+  // occupied, so the view's column at y 0.75 lies inside the 0.75 m body centred in an
+  // 0.8 m door. The fine layer has the faces themselves.
+  for (const double width : {0.8, 0.7}) {
+    const double a = -0.02, b = a + width;
+    OccupancyMap m(params(0.3));
+    fill(m, {-5, -5, -0.6}, {8, 5, 0}, true);
+    fill(m, {-5, -5, 0}, {8, 5, 2.4}, false);
+    fill(m, {2.7, -5, 0}, {3.0, 0.0, 2.4}, true);
+    fill(m, {2.7, 0.6, 0}, {3.0, 5, 2.4}, true);
+    LocalView v;
+    v.build(m, rect(-4, -4, 7, 4), 0.0);
+    ASSERT_TRUE(v.cell(2.85, 0.75)->obstacle);
+    const Eigen::Vector3d from(1.0, a + 0.5 * width, 0.75), to(4.7, a + 0.5 * width, 0.75);
+    const auto jamb = [&](double x0, double x1, double y0, double y1) {  // strictly overlapping
+      return x1 > 2.7 && x0 < 3.0 && (y0 < a || y1 > b);
+    };
+    v.setFineObstacles([&](const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) {
+      const double ex = std::abs(u.x()) * hl + std::abs(u.y()) * hw, ey = std::abs(u.y()) * hl + std::abs(u.x()) * hw;
+      return jamb(c.x() - ex, c.x() + ex, c.y() - ey, c.y() + ey);
+    });
+    EXPECT_FALSE(v.edgeTraversable(from, to)) << width;  // the column's centre is in the body
+    v.setFineWalls([&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+      return jamb(lo.x(), hi.x(), lo.y(), hi.y());
+    });
+    EXPECT_EQ(v.edgeTraversable(from, to), width > 0.75) << width;
+    // Through the wall beside the door the fine layer still refuses it.
+    EXPECT_FALSE(v.edgeTraversable({1.0, 2.0, 0.75}, {4.7, 2.0, 0.75})) << width;
+  }
+}
+
 class RampTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(RampTest, FifteenDegreeRampSlopeWithinTwoDegrees) {

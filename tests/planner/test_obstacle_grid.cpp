@@ -104,5 +104,99 @@ TEST(ObstacleGrid, ObstaclesNearMatchesBruteForce) {
   }
 }
 
+
+ObstacleGridParams pointWalls() {
+  ObstacleGridParams p;
+  p.walls = "points";
+  return p;
+}
+
+// Floor points all over the 0.1 m cell x 0.2..0.3, y 0..0.1 and a wall face at x = 0.27.
+void faceInCell(ObstacleGrid& g, bool floor_first) {
+  auto floor = [&] {
+    for (double x = 0.2; x < 0.3; x += 0.01)
+      for (double y = 0.0; y < 0.1; y += 0.01) g.addPoint({float(x), float(y), 0.0f});
+  };
+  if (floor_first) floor();
+  for (int k = 0; k < 10; ++k)
+    for (double z = 0.0; z <= 1.0; z += 0.1) g.addPoint({0.27f, float(0.005 + 0.01 * k), float(z)});
+  if (!floor_first) floor();
+}
+
+TEST(ObstacleGrid, PointWallsLieAtTheFaceNotTheCell) {
+  const Eigen::Vector2d ux(1, 0);
+  for (const bool floor_first : {true, false}) {
+    ObstacleGrid cells(ObstacleGridParams{}, bounds(-5, -5, 5, 5)), points(pointWalls(), bounds(-5, -5, 5, 5));
+    faceInCell(cells, floor_first);
+    faceInCell(points, floor_first);
+    // A body reaching from x = -1 to 0.26 (1 cm short of the face) and one to 0.28.
+    const Eigen::Vector2d c_short(-0.37, 0.05), c_long(-0.36, 0.05);
+    EXPECT_FALSE(points.anyInRect(c_short, ux, 0.63, 0.3)) << floor_first;
+    EXPECT_TRUE(points.anyInRect(c_long, ux, 0.64, 0.3)) << floor_first;
+    // "cell" reads the cell's centre (0.25): the shorter body already reaches it.
+    EXPECT_TRUE(cells.anyInRect(c_short, ux, 0.63, 0.3)) << floor_first;
+    std::vector<ObstacleGrid::Box> boxes;
+    points.boxesNear({0.25, 0.05}, 0.1, boxes);
+    ASSERT_EQ(boxes.size(), 1u);
+    EXPECT_NEAR(boxes[0].centre.x(), 0.27, 0.001);
+    EXPECT_LE(boxes[0].half.x(), 0.001);
+    EXPECT_NEAR(boxes[0].half.y(), 0.045, 0.001);  // y 0.005..0.095
+    EXPECT_TRUE(points.anyCellIn({0.29, 0.09}, {0.4, 0.2}));  // the cell's corner
+    EXPECT_FALSE(points.anyCellIn({0.31, 0.0}, {0.4, 0.2}));
+  }
+}
+
+TEST(ObstacleGrid, AnEightyCentimetreDoorPassesTheBodyWithPointWallsOnly) {
+  // Jambs (faces 0..1 m tall) at x = 0.105 and 0.105 + width, off the 0.1 m cells; floor everywhere.
+  // The body plus 0.075 m margins (0.75 m) centred in the door, crossing it along y.
+  for (const double width : {0.8, 0.7}) {
+    const double a = 0.105, b = a + width;
+    ObstacleGrid cells(ObstacleGridParams{}, bounds(-5, -5, 5, 5)), points(pointWalls(), bounds(-5, -5, 5, 5));
+    for (ObstacleGrid* g : {&cells, &points}) {
+      for (double x = -1.0; x < 2.0; x += 0.02)
+        for (double y = -1.0; y < 1.0; y += 0.02) g->addPoint({float(x), float(y), 0.0f});
+      for (double y = -0.1; y <= 0.1; y += 0.02)
+        for (double z = 0.0; z <= 1.0; z += 0.1) {
+          for (int k = 0; k <= 50; ++k) {  // each wall 0.5 m long, its end the jamb's face
+            g->addPoint({float(a - 0.01 * k), float(y), float(z)});
+            g->addPoint({float(b + 0.01 * k), float(y), float(z)});
+          }
+        }
+    }
+    const Eigen::Vector2d c(0.5 * (a + b), 0.0), uy(0, 1);
+    EXPECT_EQ(points.anyInRect(c, uy, 1.0, 0.375), width < 0.75) << width;
+    EXPECT_TRUE(cells.anyInRect(c, uy, 1.0, 0.375)) << width;  // the jamb's cell centre (0.15) 4.5 cm inside
+  }
+}
+
+TEST(ObstacleGrid, PointBoxesHoldEveryRisingPointWhateverTheOrder) {
+  // Random points in a few cells, in random order: each box holds every point more than
+  // obstacle_height above its cell's lowest, and anyInRect agrees with those points.
+  ObstacleGridParams gp = pointWalls();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 0.4f), z(0.0f, 0.3f);
+  for (int trial = 0; trial < 20; ++trial) {
+    ObstacleGrid g(gp, bounds(0, 0, 0.4, 0.4));
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 60; ++i) pts.emplace_back(u(rng), u(rng), z(rng));
+    for (const auto& p : pts) g.addPoint(p);
+    std::vector<ObstacleGrid::Box> boxes;
+    g.boxesNear({0.2, 0.2}, 0.25, boxes);
+    for (const auto& p : pts) {
+      auto cellOf = [](float v) { return int(std::floor(double(v) / 0.1)); };
+      float zmin = 1e9f;
+      for (const auto& q : pts)
+        if (cellOf(q.x()) == cellOf(p.x()) && cellOf(q.y()) == cellOf(p.y())) zmin = std::min(zmin, q.z());
+      if (p.z() <= zmin + 0.06f) continue;
+      bool held = false;
+      for (const auto& b : boxes)
+        held |= std::abs(p.x() - b.centre.x()) <= b.half.x() + 1e-6 && std::abs(p.y() - b.centre.y()) <= b.half.y() + 1e-6;
+      EXPECT_TRUE(held) << trial << ": " << p.transpose();
+      // A small rectangle around the point finds it.
+      EXPECT_TRUE(g.anyInRect(p.head<2>().cast<double>(), Eigen::Vector2d(0.6, 0.8), 0.002, 0.002));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace explore

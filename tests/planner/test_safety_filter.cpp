@@ -351,5 +351,54 @@ TEST(SafetyFilter, AViewObstacleColumnCountsWithTheChosenShareOfItsCell) {
   }
 }
 
+
+TEST(SafetyFilter, WithPointWallsTheGapIsToTheFace) {
+  const LocalView view;
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  ObstacleGrid points(gp, bounds()), cells(grid01(), bounds());
+  for (ObstacleGrid* g : {&points, &cells})  // a face at x = 0.43 (cells x 0.4..0.5), points 1 cm apart
+    for (double y = -1; y <= 1; y += 0.01)
+      for (double z = 0; z <= 1.0; z += 0.1) g->addPoint({0.43f, float(y), float(z)});
+  SafetyFilter f;
+  // The body's side (x = 0.3, heading +y) to the face: 0.13 m; "cell" reads the whole cell: 0.1.
+  EXPECT_NEAR(f.clearanceAt(view, &points, at(0, 0, M_PI / 2), 3.0), 0.13, 0.002);
+  EXPECT_NEAR(f.clearanceAt(view, &cells, at(0, 0, M_PI / 2), 3.0), 0.10, 1e-6);
+  // Overlapping the face by 5 cm reads -0.05.
+  EXPECT_NEAR(f.clearanceAt(view, &points, at(0.18, 0, M_PI / 2), 3.0), -0.05, 0.002);
+  // Turned 30 deg, the nearest corner: x = 0.3 cos 30 + 0.3 sin 30 = 0.410, 0.02 m from it.
+  EXPECT_NEAR(f.clearanceAt(view, &points, at(0, 0, M_PI / 2 - M_PI / 6), 3.0), 0.43 - 0.3 * (std::cos(M_PI / 6) + 0.5), 0.002);
+}
+
+TEST(SafetyFilter, WithPointWallsAViewColumnHoldingGridObstaclesIsLeftToThem) {
+  // As above: a wall column of the view at x 1.2..1.5 (centre 1.35); the grid's points of
+  // its face at x = 1.23 in one case, none in the other.
+  MapParams mp;
+  mp.resolution = 0.3;
+  OccupancyMap m(mp);
+  octomap::OcTree& t = m.tree();
+  for (double x = -2.85; x < 3; x += 0.3)
+    for (double y = -2.85; y < 3; y += 0.3)
+      for (double z = -0.15; z < 2.7; z += 0.3) {
+        const bool wall = x > 1.2 && x < 1.5 && y > -0.3 && y < 0.3;
+        const bool occupied = z < 0 || wall;
+        t.setNodeValue(t.coordToKey(x, y, z), occupied ? t.getClampingThresMaxLog() : t.getClampingThresMinLog(), true);
+      }
+  t.updateInnerOccupancy();
+  LocalView view;
+  Rect area;
+  area.min = {-2.5, -2.5};
+  area.max = {2.5, 2.5};
+  view.build(m, area, 0.0);
+  ASSERT_TRUE(view.cell(1.35, 0.15)->obstacle);
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  ObstacleGrid empty(gp, bounds()), face(gp, bounds());
+  wallX(face, 1.23, -0.25, 0.25);
+  SafetyFilter f;
+  EXPECT_NEAR(f.clearanceAt(view, &empty, at(0, 0, 0), 3.0), 1.05, 1e-6);  // the column's centre
+  EXPECT_NEAR(f.clearanceAt(view, &face, at(0, 0, 0), 3.0), 0.93, 0.002);  // the face
+}
+
 }  // namespace
 }  // namespace explore

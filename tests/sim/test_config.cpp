@@ -134,6 +134,10 @@ TEST(Config, PlannerAndSafetyChoicesRangeChecked) {
   e = errorOf("safety:\n  view_cell_extent: 1.5\n");
   EXPECT_NE(e.find("safety.view_cell_extent"), std::string::npos) << e;
   EXPECT_EQ(errorOf("planner:\n  frontier_check: body\nsafety:\n  view_cell_extent: 0.5\n"), "");
+  e = errorOf("obstacle_grid:\n  walls: faces\n");
+  EXPECT_NE(e.find("obstacle_grid.walls"), std::string::npos) << e;
+  EXPECT_NE(e.find("cell, points"), std::string::npos) << e;
+  EXPECT_EQ(errorOf("obstacle_grid:\n  walls: points\n"), "");
 }
 
 TEST(Config, EmbreeIsaChecked) {
