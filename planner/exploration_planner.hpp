@@ -68,6 +68,10 @@ class ExplorationPlanner {
   // only inside update(), so it may refer to the map of that cycle. Empty: none.
   using GainFn = std::function<double(const Eigen::Vector3d&)>;
   void setFreshGain(GainFn fn);
+  // Distance (x,y) from a point to the nearest obstacle, for planner.centre_shift (capped
+  // by the caller's reach). Empty: no centring.
+  using ClearanceFn = std::function<double(const Eigen::Vector2d&)>;
+  void setClearance(ClearanceFn fn);
   // Velocity command for the current pose; called every physics step (dt seconds).
   VelocityCommand command(const Pose& robot, double time_s, double dt);
 

@@ -132,6 +132,23 @@ void ObstacleGrid::boxesNear(const Eigen::Vector2d& p, double radius, std::vecto
     }
 }
 
+double ObstacleGrid::distanceToNearest(const Eigen::Vector2d& p, double reach) const {
+  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - reach - origin_.x()) / p_.cell)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - reach - origin_.y()) / p_.cell)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + reach - origin_.x()) / p_.cell)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + reach - origin_.y()) / p_.cell)));
+  double best2 = reach * reach;
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const Cell& cell = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+      if (!isObstacle(cell)) continue;
+      const Box b = boxOf(ix, iy, cell);
+      const Eigen::Vector2d d = ((p - b.centre).cwiseAbs() - b.half).cwiseMax(0.0);
+      best2 = std::min(best2, d.squaredNorm());
+    }
+  return std::sqrt(best2);
+}
+
 bool ObstacleGrid::anyCellIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
   const int x0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / p_.cell)));
   const int y0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / p_.cell)));

@@ -72,6 +72,9 @@ class ObstacleGrid {
   };
   // The obstacles whose cells lie within the square of half-size `radius` around p.
   void boxesNear(const Eigen::Vector2d& p, double radius, std::vector<Box>& out) const;
+  // Distance (x,y) from p to the nearest obstacle (its box, ObstacleGridParams::walls), at
+  // most `reach` (also when none is nearer).
+  double distanceToNearest(const Eigen::Vector2d& p, double reach) const;
   // Whether an obstacle cell lies within the axis-aligned box lo..hi (its cell overlaps).
   bool anyCellIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
 

@@ -43,6 +43,15 @@ struct PlannerParams {
   int max_connections = 6;         // roadmap neighbours checked per new node (bounds update() cost)
   double revalidate_distance = 6.0;  // m of the planned path re-checked against the current view
   int shortcut_max_skip = 6;       // path smoothing: farthest waypoint tried for a straight shortcut
+  // m; 0 (default): off. Our option: each inner waypoint of the planned path (within
+  // revalidate_distance) closer than centre_enough to an obstacle of the fine grid moves up
+  // to this far (on a 0.05 m lattice) to where it is farthest from them, if the edges to
+  // its neighbours still pass the check, and a waypoint where the robot turns in place
+  // only to where the turning circle does. Why: the tree's nodes lie anywhere the body
+  // fits, so in the office's 1.8 m corridor the robot drove 0.45-0.5 m from a wall and
+  // could not turn into a door there (the safety layer refused the corners' swing).
+  double centre_shift = 0.0;
+  double centre_enough = 0.65;     // m from the nearest obstacle: far enough, not moved
   // Our choice: frontier nodes farther than this from the robot (x,y) are not dropped when
   // the view refuses them; they are judged when the robot comes within it. The default is
   // the mapping range (map.max_range, 15 m): farther out the view holds only what grazing
@@ -102,6 +111,8 @@ struct PlannerParams {
     v("max_connections", max_connections);
     v("revalidate_distance", revalidate_distance);
     v("shortcut_max_skip", shortcut_max_skip);
+    v("centre_shift", centre_shift);
+    v("centre_enough", centre_enough);
     v("frontier_check_range", frontier_check_range);
     v("frontier_check", frontier_check);
     v("goal_between_windows", goal_between_windows);

@@ -18,7 +18,10 @@ constexpr double kSame = 1e-9;
 }  // namespace
 
 SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body)
-    : p_(params), body_(body), half_diag_(0.5 * std::hypot(body.length, body.width)) {}
+    : p_(params), body_(body), half_diag_(0.5 * std::hypot(body.length, body.width)) {
+  side_clearance_ = std::max(p_.side_clearance, 1e-6);
+  side_extra_ = std::max(0.0, p_.clearance - p_.side_clearance);
+}
 
 void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius) {
   cells_.clear();
@@ -69,7 +72,7 @@ double SafetyFilter::boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p
   const double sv = std::abs(-s * dx + c * dy) - (hw + hx * as + hy * ac);
   const double sx = std::abs(dx) - (ac * hl + as * hw + hx);
   const double sy = std::abs(dy) - (as * hl + ac * hw + hy);
-  return std::max(std::max(su, sv), std::max(sx, sy));
+  return std::max(std::max(su, sideGap(sv)), std::max(sx, sy));
 }
 
 double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {
@@ -79,6 +82,7 @@ double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, 
   // they overlap, by how much. (Clamped at 0, every motion of a body already touching a
   // cell looked harmless, and a turn in place there swung a corner into a wall.)
   const double ex = std::abs(lx) - 0.5 * body_.length, ey = std::abs(ly) - 0.5 * body_.width;
+  if (ex <= 0.0 && side_extra_ > 0.0) return sideGap(ey - cell.z());  // alongside the body
   const double ox = std::max(ex, 0.0), oy = std::max(ey, 0.0);
   return std::sqrt(ox * ox + oy * oy) + std::min(std::max(ex, ey), 0.0) - cell.z();
 }

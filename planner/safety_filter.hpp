@@ -27,6 +27,12 @@ struct SafetyParams {
   // choice: runs plan edges with 0.15 m of body margin (config/base.yaml), so the
   // follower may stray 0.05 m from a path before the layer steps in.
   double clearance = 0.1;
+  // m beside the body: an obstacle alongside it (within its length) that is this far
+  // off counts as `clearance` off (gaps between 0 and this are scaled up to 0 ..
+  // clearance, so touching still reads 0). Default: the clearance itself (no change).
+  // Our option: the 0.6 m body in an 0.8 m door has 0.1 m a side when centred, which the
+  // layer read as too close to drive in (issue 13's office).
+  double side_clearance = 0.1;
   double hold_s = 0.25;    // s a candidate command is assumed held before braking (replanned every tick)
   double step_s = 0.05;    // s between rolled-out poses
   double tolerance = 0.01; // m; closer than the clearance, a command that comes no closer than this goes (down to escape_min)
@@ -52,6 +58,7 @@ struct SafetyParams {
   void visit(V& v) {
     v("enabled", enabled);
     v("clearance", clearance);
+    v("side_clearance", side_clearance);
     v("hold_s", hold_s);
     v("step_s", step_s);
     v("tolerance", tolerance);
@@ -107,6 +114,12 @@ class SafetyFilter {
   // Gap between the axis-aligned box (x, y, half sizes) and the body (ObstacleGridParams::walls
   // "points").
   double boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
+  // A gap across the body to an obstacle alongside it, as the layer weighs it (side_clearance).
+  double sideGap(double g) const {
+    return g <= 0.0 ? g : g + side_extra_ * std::min(1.0, g / side_clearance_);
+  }
+  double side_clearance_ = 0.1;
+  double side_extra_ = 0.0;  // clearance - side_clearance
 
   SafetyParams p_;
   SafetyBody body_;

@@ -381,7 +381,11 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("planner.retry_abandoned", c.planner.retry_abandoned);
   nonneg("planner.complete_time", c.planner.complete_time);
   nonneg("planner.frontier_check_range", c.planner.frontier_check_range);
+  nonneg("planner.centre_shift", c.planner.centre_shift);
+  positive("planner.centre_enough", c.planner.centre_enough);
   unit("safety.view_cell_extent", c.safety.view_cell_extent);
+  positive("safety.side_clearance", c.safety.side_clearance);
+  ordered("safety.side_clearance", c.safety.side_clearance, "safety.clearance", c.safety.clearance);
   nonneg("safety.creep_speed", c.safety.creep_speed);
   if (!(c.planner.switch_ratio >= 1.0)) {
     std::ostringstream s;

@@ -49,6 +49,10 @@ class ExplorationAutonomy : public Autonomy {
     view_.setFineObstacles([this](const Eigen::Vector2d& q, const Eigen::Vector2d& u, double hl, double hw) {
       return grid_.anyInRect(q, u, hl, hw);
     });
+    if (c.planner.centre_shift > 0.0) {
+      const double reach = c.planner.centre_enough;
+      planner_.setClearance([this, reach](const Eigen::Vector2d& p) { return grid_.distanceToNearest(p, reach); });
+    }
     if (grid_.pointWalls())
       view_.setFineWalls([this](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) { return grid_.anyCellIn(lo, hi); });
   }

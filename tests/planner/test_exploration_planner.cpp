@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -676,6 +677,95 @@ TEST(ExplorationPlanner, ATurnInPlaceNeedsTheTurningCircle) {
     // Tight: the edge out of the turn goes, then the 2 m one (3,0)-(3,2) the roadmap added.
     EXPECT_EQ(p.stats().edges_removed, tight ? 2 : 0) << tight;
   }
+}
+
+// A 1.8 m corridor along x (wall faces at y = +-0.9) with an 0.8 m door in its lower wall
+// (x 4.6..5.4, the wall 0.2 m thick) into a room below; the check sweeps the 0.6 m body
+// along edges and needs 0.52 m (the turning circle 0.42 + 0.1) for a turn in place.
+struct CorridorWithDoor {
+  std::vector<std::array<double, 4>> walls{{-10, 0.9, 20, 1.1}, {-10, -1.1, 4.6, -0.9}, {5.4, -1.1, 20, -0.9}};
+  double clearance(const Eigen::Vector2d& p) const {
+    double best = 1e9;
+    for (const auto& w : walls) {
+      const double dx = std::max({w[0] - p.x(), 0.0, p.x() - w[2]}), dy = std::max({w[1] - p.y(), 0.0, p.y() - w[3]});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+    return best;
+  }
+  bool check(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    const Eigen::Vector2d d = (b - a).head<2>();
+    const double len = d.norm();
+    if (len < 1e-9) return clearance(a.head<2>()) >= 0.52;
+    const Eigen::Vector2d u = d / len, v(-u.y(), u.x()), c = 0.5 * (a + b).head<2>();
+    const double hl = 0.5 * len + 0.3, hw = 0.3;
+    for (const auto& w : walls) {  // separating axes of the swept body and the wall
+      const Eigen::Vector2d wc(0.5 * (w[0] + w[2]), 0.5 * (w[1] + w[3])), wh(0.5 * (w[2] - w[0]), 0.5 * (w[3] - w[1]));
+      const Eigen::Vector2d e = wc - c;
+      const bool apart = std::abs(e.x()) >= wh.x() + std::abs(u.x()) * hl + std::abs(v.x()) * hw ||
+                         std::abs(e.y()) >= wh.y() + std::abs(u.y()) * hl + std::abs(v.y()) * hw ||
+                         std::abs(e.dot(u)) >= hl + wh.x() * std::abs(u.x()) + wh.y() * std::abs(u.y()) ||
+                         std::abs(e.dot(v)) >= hw + wh.x() * std::abs(v.x()) + wh.y() * std::abs(v.y());
+      if (!apart) return false;
+    }
+    return true;
+  }
+};
+
+ExplorationPlanner centringPlanner(double shift, const CorridorWithDoor& world) {
+  PlannerParams pp;
+  pp.centre_shift = shift;
+  ExplorationPlanner p(pp, FollowerParams{});
+  p.setClearance([&world](const Eigen::Vector2d& q) { return world.clearance(q); });
+  return p;
+}
+
+TEST(ExplorationPlanner, CentringMovesATurnOffTheWallAndRunsThroughTheDoorsMiddle) {
+  // The tree runs 0.4 m from the upper wall, turns down at x = 5.07 (0.07 m off the
+  // door's middle) and goes into the room: the turn there leaves 0.4 m, not 0.52. With
+  // centring the path turns where the circle fits and passes the door in its middle.
+  const CorridorWithDoor world;
+  const EdgeCheck check = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return world.check(a, b); };
+  WindowBuilder b;
+  const int turn = b.chain(b.add(0, 0.5, -1), 5.07, 0.5);
+  b.frontier(b.chain(turn, 5.07, -2.0), 10.0);
+  {  // Without centring the edge out of the turn goes and the room is out of reach.
+    ExplorationPlanner p = centringPlanner(0.0, world);
+    p.update(b.w, check, everywhere(), kH, at(0, 0.5), 0.0);
+    EXPECT_FALSE(p.hasGoal());
+  }
+  ExplorationPlanner p = centringPlanner(0.4, world);
+  p.update(b.w, check, everywhere(), kH, at(0, 0.5), 0.0);
+  ASSERT_TRUE(p.hasGoal());
+  const std::vector<Eigen::Vector3d>& path = p.path();
+  ASSERT_GE(path.size(), 3u);
+  bool middle = false;
+  for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+    const Eigen::Vector2d in = (path[k] - path[k - 1]).head<2>(), out = (path[k + 1] - path[k]).head<2>();
+    if (in.normalized().dot(out.normalized()) < 0.5)  // turned in place here: the circle fits
+      EXPECT_GE(world.clearance(path[k].head<2>()), 0.52) << k;
+    // A waypoint in the door's middle (or its run-up or run-out).
+    middle |= std::abs(path[k].x() - 5.0) < 0.011 && path[k].y() > -1.6 && path[k].y() < -0.4;
+  }
+  EXPECT_TRUE(middle);
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) EXPECT_TRUE(world.check(path[k], path[k + 1])) << k;
+}
+
+TEST(ExplorationPlanner, CentringTurnsWhereTheCircleFitsWhenTheRobotCannotTurnWhereItIs) {
+  // The robot stopped 0.4 m from the upper wall heading west; its goal lies east: it
+  // first drives on a little (within 50 deg of its heading) to where it can turn.
+  const CorridorWithDoor world;
+  const EdgeCheck check = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return world.check(a, b); };
+  WindowBuilder b;
+  b.frontier(b.chain(b.add(2, 0.0, -1), 8, 0.0), 10.0);
+  ExplorationPlanner p = centringPlanner(0.4, world);
+  p.update(b.w, check, everywhere(), kH, at(2.0, 0.5, M_PI), 0.0);
+  ASSERT_TRUE(p.hasGoal());
+  const std::vector<Eigen::Vector3d>& path = p.path();
+  ASSERT_GE(path.size(), 3u);
+  const Eigen::Vector2d q = path[1].head<2>();
+  EXPECT_LT(q.x(), 2.0);
+  EXPECT_GE(world.clearance(q), 0.65 - 1e-9);
+  EXPECT_GT((q - Eigen::Vector2d(2.0, 0.5)).normalized().dot(Eigen::Vector2d(-1, 0)), std::cos(50 * M_PI / 180));
 }
 
 TEST(ExplorationPlanner, RemovesBlockedEdgesAndReplans) {

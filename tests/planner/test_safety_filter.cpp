@@ -400,5 +400,51 @@ TEST(SafetyFilter, WithPointWallsAViewColumnHoldingGridObstaclesIsLeftToThem) {
   EXPECT_NEAR(f.clearanceAt(view, &face, at(0, 0, 0), 3.0), 0.93, 0.002);  // the face
 }
 
+
+TEST(SafetyFilter, SideClearanceCountsAGapBesideTheBodyAsTheClearance) {
+  const LocalView view;
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  SafetyParams sp;
+  sp.side_clearance = 0.03;
+  SafetyFilter side(sp), plain;
+  for (const double face : {0.33, 0.315, 0.36}) {  // a wall face 3, 1.5 and 6 cm right of the body's side
+    ObstacleGrid g(gp, bounds());
+    for (double y = -1; y <= 1; y += 0.01)
+      for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(face), float(y), float(z)});
+    const double gap = face - 0.3;
+    EXPECT_NEAR(plain.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0), gap, 0.002) << face;
+    // 0 .. side_clearance reads 0 .. clearance, beyond it 0.07 m more.
+    EXPECT_NEAR(side.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0), gap + 0.07 * std::min(1.0, gap / 0.03), 0.004)
+        << face;
+    // Ahead of the body the gap is what it is.
+    EXPECT_NEAR(side.clearanceAt(view, &g, at(0, 0, 0), 3.0), gap, 0.002) << face;
+  }
+}
+
+TEST(SafetyFilter, SideClearanceDrivesThroughAnEightyCentimetreDoorOffItsMiddle) {
+  // Jambs' faces at x = -0.4 and 0.4 (walls along x, y 1.0..1.2); the body 3 cm right of
+  // the door's middle (7 cm to the right jamb), heading +y, asks for 1 m/s.
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  ObstacleGrid g(gp, bounds());
+  for (double y = 1.0; y <= 1.2; y += 0.01)
+    for (double z = 0; z <= 1.0; z += 0.1)
+      for (int k = 0; k <= 100; ++k) {
+        g.addPoint({float(-0.4 - 0.01 * k), float(y), float(z)});
+        g.addPoint({float(0.4 + 0.01 * k), float(y), float(z)});
+      }
+  const LocalView view;
+  SafetyParams sp;
+  sp.side_clearance = 0.03;
+  SafetyFilter side(sp), plain;
+  const Pose p = at(0.03, 0.6, M_PI / 2);  // the front 0.1 m before the door
+  EXPECT_LT(plain.filter(view, &g, p, {1.0, 0.0}, 0.005).forward, 1.0);  // 0.07 m < 0.1 m: slowed or stopped
+  EXPECT_EQ(side.filter(view, &g, p, {1.0, 0.0}, 0.005).forward, 1.0);
+  // Head-on at the wall beside the door the clearance is still 0.1 m.
+  SafetyFilter side2(sp);
+  EXPECT_LT(side2.filter(view, &g, at(0.7, 0.6, M_PI / 2), {1.0, 0.0}, 0.005).forward, 1.0);
+}
+
 }  // namespace
 }  // namespace explore

@@ -1,14 +1,19 @@
 # One smoke run: explore run ... then assertions on summary.json and the run files.
-# Inputs: EXPLORE, WORLD, DETECTOR, SEED, DURATION, OUT, MIN_VOLUME.
+# Inputs: EXPLORE, WORLD, DETECTOR, SEED, DURATION, OUT, MIN_VOLUME; optional CONFIG (a
+# --config layer).
 foreach(v EXPLORE WORLD DETECTOR SEED DURATION OUT MIN_VOLUME)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "smoke_run.cmake: ${v} is not set")
   endif()
 endforeach()
 
+set(config_args "")
+if(CONFIG)
+  set(config_args --config ${CONFIG})
+endif()
 execute_process(
   COMMAND ${EXPLORE} run --world ${WORLD} --detector ${DETECTOR} --seed ${SEED} --duration ${DURATION}
-          --out ${OUT} --force --snapshot-every 0
+          --out ${OUT} --force --snapshot-every 0 ${config_args}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${err}")
 if(NOT rc EQUAL 0)

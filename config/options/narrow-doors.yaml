@@ -1,0 +1,11 @@
+# Options for buildings with 0.8-0.9 m doors (issue 13's office): each is off by default
+# (the Table I worlds run without them), measured in the README ("Known limits").
+#   tools/explore run --world office --detector dsvp --config config/options/narrow-doors.yaml --out runs/office
+obstacle_grid:
+  walls: points        # walls where their LiDAR points are, not their 0.1 m cells / 0.3 m columns
+terrain:
+  body_margin: 0       # the 0.6 m body itself along edges: 0.1 m a side in an 0.8 m door
+safety:
+  side_clearance: 0.03 # beside the body 3 cm count as the clearance (0.1 m ahead and behind)
+planner:
+  centre_shift: 0.4    # waypoints move to the middle of doors and corridors, turns where they fit
