@@ -64,15 +64,37 @@ double SafetyFilter::nearestGap(const Eigen::Vector2d& p, double yaw) const {
 
 double SafetyFilter::boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p, double c, double s) const {
   // Separating axes of the two rectangles (the body's and the box's): the largest
-  // separation is the gap where a face is nearest (a wall's face: exact), less than the
-  // distance where corners are; when they overlap, minus the smallest penetration.
+  // separation is the gap where a face is nearest (a wall's face: exact); when they
+  // overlap, minus the smallest penetration. Beside the body the gap across it is
+  // weighed with side_clearance.
   const double dx = box.x() - p.x(), dy = box.y() - p.y(), hx = box.z(), hy = box.w();
   const double hl = 0.5 * body_.length, hw = 0.5 * body_.width, ac = std::abs(c), as = std::abs(s);
   const double su = std::abs(c * dx + s * dy) - (hl + hx * ac + hy * as);
   const double sv = std::abs(-s * dx + c * dy) - (hw + hx * as + hy * ac);
   const double sx = std::abs(dx) - (ac * hl + as * hw + hx);
   const double sy = std::abs(dy) - (as * hl + ac * hw + hy);
-  return std::max(std::max(su, sideGap(sv)), std::max(sx, sy));
+  const double sat = std::max(std::max(su, sv), std::max(sx, sy));
+  // Beside the body (to within a 0.1 m grid cell of its ends), ahead of or behind it, or
+  // overlapping it: the axes' bound.
+  if (sat <= 0.0 || su <= 0.1 || sv <= 0.0) return std::max(std::max(su, sideGap(sv)), std::max(sx, sy));
+  // Off a corner of the body the axes' bound reads short (by up to the box's half size
+  // across the diagonal, 3 cm as a corner swung by a wall's face, a turn refused at 0.57 m
+  // from it): the distance between the two rectangles, from the nearest corner of either.
+  double d2 = kInf;
+  const double bx[2] = {box.x() - hx, box.x() + hx}, by[2] = {box.y() - hy, box.y() + hy};
+  for (const double x : bx)
+    for (const double y : by) {  // the box's corners to the body
+      const double qx = x - p.x(), qy = y - p.y();
+      const double ex = std::max(std::abs(c * qx + s * qy) - hl, 0.0), ey = std::max(std::abs(-s * qx + c * qy) - hw, 0.0);
+      d2 = std::min(d2, ex * ex + ey * ey);
+    }
+  for (const double a : {-hl, hl})
+    for (const double b : {-hw, hw}) {  // the body's corners to the box
+      const double rx = p.x() + c * a - s * b, ry = p.y() + s * a + c * b;
+      const double ex = std::max(std::abs(rx - box.x()) - hx, 0.0), ey = std::max(std::abs(ry - box.y()) - hy, 0.0);
+      d2 = std::min(d2, ex * ex + ey * ey);
+    }
+  return std::sqrt(d2);
 }
 
 double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {

@@ -414,12 +414,31 @@ TEST(SafetyFilter, SideClearanceCountsAGapBesideTheBodyAsTheClearance) {
       for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(face), float(y), float(z)});
     const double gap = face - 0.3;
     EXPECT_NEAR(plain.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0), gap, 0.002) << face;
-    // 0 .. side_clearance reads 0 .. clearance, beyond it 0.07 m more.
-    EXPECT_NEAR(side.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0), gap + 0.07 * std::min(1.0, gap / 0.03), 0.004)
-        << face;
+    // 0 .. side_clearance reads 0 .. clearance; beyond it at least the clearance (beside the
+    // body 0.07 m more, off its corners what it is).
+    const double read = side.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0);
+    if (gap <= 0.03 + 1e-9) {
+      EXPECT_NEAR(read, gap + 0.07 * gap / 0.03, 0.004) << face;
+    } else {
+      EXPECT_GE(read, 0.1) << face;
+      EXPECT_LE(read, gap + 0.07 + 0.002) << face;
+    }
     // Ahead of the body the gap is what it is.
     EXPECT_NEAR(side.clearanceAt(view, &g, at(0, 0, 0), 3.0), gap, 0.002) << face;
   }
+}
+
+TEST(SafetyFilter, WithPointWallsAPostOffACornerReadsItsDistance) {
+  // A thin post 0.2 m out on the diagonal from the body's front-left corner: 0.2 m off,
+  // where the separating axes alone read 0.141 (0.2 / sqrt 2 along each).
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  ObstacleGrid g(gp, bounds());
+  const double d = 0.2 / std::sqrt(2.0);
+  for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(0.3 + d), float(0.3 + d), float(z)});
+  const LocalView view;
+  SafetyFilter f;
+  EXPECT_NEAR(f.clearanceAt(view, &g, at(0, 0, 0), 3.0), 0.2, 0.003);
 }
 
 TEST(SafetyFilter, SideClearanceDrivesThroughAnEightyCentimetreDoorOffItsMiddle) {

@@ -71,7 +71,7 @@ foreach(detector ada dsvp)
       -DEXPLORE=$<TARGET_FILE:explore_cli>
       -DWORLD=office -DDETECTOR=${detector} -DSEED=4 -DDURATION=${SMOKE_DURATION}
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/office-narrow-doors_${detector}
-      -DMIN_VOLUME=680  # measured: ada 751.9, dsvp 743.4 m^3 (one room entered each)
+      -DMIN_VOLUME=680  # measured: ada 720.8, dsvp 743.4 m^3 (one room entered each)
       -DALLOW_STUCK=ON
       -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/narrow-doors.yaml
       -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
