@@ -60,18 +60,17 @@ endforeach()
 smoke_run(corridor ada-window)
 smoke_run(corridor ada-sampling)
 
-# The office with config/options/narrow-doors.yaml, seed 4 (seed 1 ends `complete` at
-# 20 s before any tree gets through a door, with or without the options). The floor lies
-# between what 120 s reach without entering a room (583-630 m^3, seeds 1-5, either
-# detector) and with one (713-752 m^3): it fails when no room is entered.
+# The office with config/options/narrow-doors.yaml, seed 5. The floor lies between what
+# 120 s reach without entering a room (583-630 m^3 at the defaults, seeds 1-5, either
+# detector) and what these runs reach (3 and 4 rooms entered): it fails when none is.
 foreach(detector ada dsvp)
   set(name smoke.office-narrow-doors.${detector})
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND}
       -DEXPLORE=$<TARGET_FILE:explore_cli>
-      -DWORLD=office -DDETECTOR=${detector} -DSEED=4 -DDURATION=${SMOKE_DURATION}
+      -DWORLD=office -DDETECTOR=${detector} -DSEED=5 -DDURATION=${SMOKE_DURATION}
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/office-narrow-doors_${detector}
-      -DMIN_VOLUME=680  # measured: ada 720.8, dsvp 743.4 m^3 (one room entered each)
+      -DMIN_VOLUME=700  # measured: ada 800.4, dsvp 800.8 m^3
       -DALLOW_STUCK=ON
       -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/narrow-doors.yaml
       -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
