@@ -77,9 +77,9 @@ double SafetyFilter::boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p
   // Beside the body (to within a 0.1 m grid cell of its ends), ahead of or behind it, or
   // overlapping it: the axes' bound.
   if (sat <= 0.0 || su <= 0.1 || sv <= 0.0) return std::max(std::max(su, sideGap(sv)), std::max(sx, sy));
-  // Off a corner of the body the axes' bound reads short (by up to the box's half size
-  // across the diagonal, 3 cm as a corner swung by a wall's face, a turn refused at 0.57 m
-  // from it): the distance between the two rectangles, from the nearest corner of either.
+  // Off a corner of the body the axes' bound reads short (a post 0.2 m out on the
+  // corner's diagonal reads 0.141 m): the distance between the two rectangles, from the
+  // nearest corner of either.
   double d2 = kInf;
   const double bx[2] = {box.x() - hx, box.x() + hx}, by[2] = {box.y() - hy, box.y() + hy};
   for (const double x : bx)

@@ -118,10 +118,10 @@ class SafetyFilter {
   double sideGap(double g) const {
     return g <= 0.0 ? g : g + side_extra_ * std::min(1.0, g / side_clearance_);
   }
-  double side_clearance_ = 0.1;
-  double side_extra_ = 0.0;  // clearance - side_clearance
 
   SafetyParams p_;
+  double side_clearance_ = 0.1;
+  double side_extra_ = 0.0;  // clearance - side_clearance
   SafetyBody body_;
   double half_diag_;                    // half the body's diagonal
   void gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius);
