@@ -1,6 +1,7 @@
 #include "planner/exploration_planner.hpp"
 
 #include "planner/astar.hpp"
+#include "planner/path_centring.hpp"
 #include "planner/path_follower.hpp"
 #include "planner/roadmap.hpp"
 
@@ -22,8 +23,7 @@ struct ExplorationPlanner::Impl {
   PlannerParams pp;
   FollowerParams fp;
   ExplorationPlanner::GainFn fresh_gain;  // planner.relocation_gain "fresh"; set per update
-  ExplorationPlanner::ClearanceFn clearance;  // planner.centre_shift
-  std::vector<Eigen::Vector2d> centre_offsets;  // the lattice within centre_shift, nearest first
+  PathCentring centring;  // planner.centre_shift
   Roadmap graph;
   PathFollower follower;
 
@@ -72,7 +72,12 @@ struct ExplorationPlanner::Impl {
   double anchor_t = 0.0;
   bool moved = false, ever_reachable = false;
 
-  Impl(const PlannerParams& p, const FollowerParams& f) : pp(p), fp(f), graph(std::max(p.connect_radius, 0.5)), follower(f) {}
+  Impl(const PlannerParams& p, const FollowerParams& f)
+      : pp(p),
+        fp(f),
+        centring(PathCentringParams{p.centre_shift, p.centre_enough, p.revalidate_distance, f.turn_in_place_deg}),
+        graph(std::max(p.connect_radius, 0.5)),
+        follower(f) {}
 
   Eigen::Vector3d robotPoint(const Pose& robot) const {
     return robot.position + Eigen::Vector3d(0.0, 0.0, sensor_height);
@@ -226,159 +231,6 @@ struct ExplorationPlanner::Impl {
     return out;
   }
 
-  // Where the waypoint p between prev and next goes (planner.centre_shift): the lattice
-  // point nearest p among those farthest (up to centre_enough) from the obstacles whose
-  // edges to prev and next pass the check, and, if the robot turns in place at p (`turn`),
-  // the turning circle too. p itself when none is better by 2 cm.
-  Eigen::Vector3d centred(const Eigen::Vector3d& prev, const Eigen::Vector3d& p, const Eigen::Vector3d& next,
-                          bool turn, const EdgeCheck& check) {
-    const double d0 = std::min(clearance(p.head<2>()), pp.centre_enough);
-    if (d0 >= pp.centre_enough) return p;
-    if (centre_offsets.empty()) {
-      const int n = static_cast<int>(std::floor(pp.centre_shift / 0.05 + 1e-9));
-      for (int i = -n; i <= n; ++i)
-        for (int j = -n; j <= n; ++j)
-          if ((i != 0 || j != 0) && i * i + j * j <= n * n) centre_offsets.emplace_back(0.05 * i, 0.05 * j);
-      std::stable_sort(centre_offsets.begin(), centre_offsets.end(),
-                       [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.squaredNorm() < b.squaredNorm(); });
-    }
-    // Candidates by clearance (capped), nearest first among equals; a few are checked.
-    std::vector<std::pair<double, std::size_t>> cand;
-    for (std::size_t k = 0; k < centre_offsets.size(); ++k) {
-      const double d = std::min(clearance(p.head<2>() + centre_offsets[k]), pp.centre_enough);
-      if (d > d0 + 0.02) cand.emplace_back(-d, k);
-    }
-    std::stable_sort(cand.begin(), cand.end(),
-                     [](const std::pair<double, std::size_t>& a, const std::pair<double, std::size_t>& b) {
-                       return a.first < b.first;
-                     });
-    int tries = 0;
-    for (const auto& c : cand) {
-      if (++tries > 6) break;
-      Eigen::Vector3d q = p;
-      q.head<2>() += centre_offsets[c.second];
-      stats.edge_checks += 2 + turn;
-      if (check(prev, q) && check(q, next) && (!turn || check(q, q))) return q;
-    }
-    return p;
-  }
-
-  bool centring() const { return pp.centre_shift > 0.0 && clearance != nullptr; }
-
-  bool turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) const {
-    const Eigen::Vector2d in = (b - a).head<2>(), out = (c - b).head<2>();
-    if (in.norm() < 1e-6 || out.norm() < 1e-6) return false;
-    return in.normalized().dot(out.normalized()) < std::cos(fp.turn_in_place_deg * kPi / 180.0);
-  }
-
-  // The robot at p (heading yaw) would turn in place towards `next` but its turning
-  // circle does not fit there (it stopped beside a wall): the nearest lattice point ahead
-  // (within 50 deg of its heading, 0.3 m to 2 centre_enough away, so that it drives there
-  // without turning on the spot: out of a door into the room) where it does, with the
-  // edge on passing the check. The way there is an arc the body's check along a straight
-  // edge would misjudge (the body turns on it as it goes); the safety layer watches it.
-  std::optional<Eigen::Vector3d> turnPlace(const Eigen::Vector3d& p, double yaw, const Eigen::Vector3d& next,
-                                           const EdgeCheck& check) {
-    const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw)), out = (next - p).head<2>();
-    if (out.norm() < 1e-6 || heading.dot(out.normalized()) >= std::cos(fp.turn_in_place_deg * kPi / 180.0))
-      return std::nullopt;
-    if (clearance(p.head<2>()) >= pp.centre_enough) return std::nullopt;
-    ++stats.edge_checks;
-    if (check(p, p)) return std::nullopt;
-    const double reach = 2.0 * pp.centre_enough;
-    const int n = static_cast<int>(std::floor(reach / 0.05 + 1e-9));
-    std::vector<std::pair<double, Eigen::Vector2d>> cand;
-    for (int i = -n; i <= n; ++i)
-      for (int j = -n; j <= n; ++j) {
-        const Eigen::Vector2d o(0.05 * i, 0.05 * j);
-        const double r = o.norm();
-        if (r < 0.3 || r > reach + 1e-9 || heading.dot(o / r) < std::cos(50.0 * kPi / 180.0)) continue;
-        cand.emplace_back(r, o);
-      }
-    std::stable_sort(cand.begin(), cand.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    int tries = 0;
-    for (const auto& c : cand) {
-      Eigen::Vector3d q = p;
-      q.head<2>() += c.second;
-      if (clearance(q.head<2>()) < pp.centre_enough - 1e-9) continue;
-      if (++tries > 6) break;
-      stats.edge_checks += 2;
-      if (check(q, q) && check(q, next)) return q;
-    }
-    return std::nullopt;
-  }
-
-  // Where a segment a-b passes closest to the obstacles (a door), the waypoints to add:
-  // that point moved across the segment to where it is farthest from them (a door's
-  // middle), as a straight run through it where there is room, if the edges pass the
-  // check; none when no place is better by 1 cm or the narrowest lies within 0.3 m of an end.
-  std::vector<Eigen::Vector3d> narrowsCentred(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                              const EdgeCheck& check) {
-    const Eigen::Vector2d d = (b - a).head<2>();
-    const double len = d.norm();
-    if (len < 0.7) return {};
-    const int n = static_cast<int>(std::ceil(len / 0.1));
-    double tmin = 0.0, cmin = kInf;
-    for (int i = 0; i <= n; ++i) {
-      const double t = double(i) / n;
-      const double c = clearance(a.head<2>() + t * d);
-      if (c < cmin) cmin = c, tmin = t;
-    }
-    if (cmin >= pp.centre_enough || tmin * len < 0.3 || (1.0 - tmin) * len < 0.3) return {};
-    const Eigen::Vector3d m = a + tmin * (b - a);
-    const Eigen::Vector2d normal(-d.y() / len, d.x() / len);
-    // Offsets across the segment, nearest first.
-    const int steps = static_cast<int>(std::floor(pp.centre_shift / 0.01 + 1e-9));
-    double best = cmin + 0.01;
-    std::optional<Eigen::Vector3d> out;
-    for (int k = 1; k <= steps; ++k)
-      for (const int sgn : {1, -1}) {
-        Eigen::Vector3d q = m;
-        q.head<2>() += (0.01 * k * sgn) * normal;
-        const double c = std::min(clearance(q.head<2>()), pp.centre_enough);
-        if (c > best) best = c, out = q;
-      }
-    if (!out) return {};
-    // Driven straight through: a run-up and a run-out across the narrow place, each
-    // 0.45 m from its middle along the segment (the follower then needs no turn in it).
-    const Eigen::Vector3d step = (0.45 / len) * (b - a);
-    std::vector<Eigen::Vector3d> via;
-    if (tmin * len > 0.6 && (1.0 - tmin) * len > 0.6) {
-      stats.edge_checks += 3;
-      if (check(a, *out - step) && check(*out - step, *out + step) && check(*out + step, b))
-        via = {*out - step, *out + step};
-    }
-    if (via.empty()) {
-      stats.edge_checks += 2;
-      if (!check(a, *out) || !check(*out, b)) return {};
-      via = {*out};
-    }
-    return via;
-  }
-
-  // The inner waypoints of the path (within revalidate_distance) moved away from the
-  // obstacles (centred()), each after its predecessor, and a waypoint added where a
-  // segment passes a narrow place, in its middle (narrowsCentred()).
-  void centrePath(std::vector<Eigen::Vector3d>& pts, const EdgeCheck& check, const Rect& area, double yaw) {
-    if (pts.size() >= 2 && inRect(area, pts[0])) {
-      if (const auto q = turnPlace(pts[0], yaw, pts[1], check)) pts.insert(pts.begin() + 1, *q);
-    }
-    double along = 0.0;
-    for (std::size_t k = 1; k < pts.size() && along < pp.revalidate_distance; ++k) {
-      if (k + 1 < pts.size() && inRect(area, pts[k]) && inRect(area, pts[k - 1]) && inRect(area, pts[k + 1]))
-        pts[k] = centred(pts[k - 1], pts[k], pts[k + 1], turnsInPlace(pts[k - 1], pts[k], pts[k + 1]), check);
-      if (inRect(area, pts[k - 1]) && inRect(area, pts[k]))
-        if (const auto via = narrowsCentred(pts[k - 1], pts[k], check); !via.empty()) {
-          pts.insert(pts.begin() + static_cast<std::ptrdiff_t>(k), via.begin(), via.end());
-          k += via.size() - 1;  // the last added; the old pts[k] is looked at next
-          for (std::size_t j = k + 1 - via.size(); j <= k; ++j) along += (pts[j] - pts[j - 1]).norm();
-          continue;
-        }
-      along += (pts[k] - pts[k - 1]).norm();
-    }
-  }
-
   // A* to `goal`; roadmap edges on the first revalidate_distance of the path
   // that the current view finds blocked are removed and the search repeated (a
   // few times at most). Farther edges are left alone: the map there is seen
@@ -426,7 +278,7 @@ struct ExplorationPlanner::Impl {
         if (!inRect(area, b) || (b - rp).head<2>().norm() <= protect) continue;
         ++stats.edge_checks;
         // With centring, the robot turns where the waypoint moves to.
-        if (!check(b, b) && !(centring() && centred(a, b, c, true, check) != b)) {
+        if (!check(b, b) && !(centring.active() && centring.centred(a, b, c, true, check, stats.edge_checks) != b)) {
           graph.removeEdge(s.nodes[k], s.nodes[k + 1]);
           removed.emplace_back(s.nodes[k], s.nodes[k + 1]);
           ++stats.edges_removed;
@@ -660,7 +512,7 @@ struct ExplorationPlanner::Impl {
             if ((graph.position(s.nodes[k]) - rp).head<2>().norm() <= pp.merge_radius) from = k + 1;
           for (size_t k = from; k < s.nodes.size(); ++k) pts.push_back(graph.position(s.nodes[k]));
           path = shortcut(pts, check, area);
-          if (centring()) centrePath(path, check, area, robot.yaw);
+          if (centring.active()) centring.centrePath(path, check, area, robot.yaw, stats.edge_checks);
           follower.setPath(path);
           stats.path_length = s.cost;
         }
@@ -909,7 +761,7 @@ void ExplorationPlanner::update(const WindowResult& window, const EdgeCheck& che
 }
 
 void ExplorationPlanner::setFreshGain(GainFn fn) { impl_->fresh_gain = std::move(fn); }
-void ExplorationPlanner::setClearance(ClearanceFn fn) { impl_->clearance = std::move(fn); }
+void ExplorationPlanner::setClearance(ClearanceFn fn) { impl_->centring.setClearance(std::move(fn)); }
 
 VelocityCommand ExplorationPlanner::command(const Pose& robot, double time_s, double /*dt*/) {
   return impl_->command(robot, time_s);
