@@ -7,9 +7,7 @@
 namespace explore {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
-bool inRect(const Rect& r, const Eigen::Vector3d& p) { return r.contains(p.head<2>()); }
 }  // namespace
 
 PathCentring::PathCentring(const PathCentringParams& params) : p_(params) {
@@ -106,7 +104,7 @@ std::vector<Eigen::Vector3d> PathCentring::narrowsCentred(const Eigen::Vector3d&
   const double len = d.norm();
   if (len < 0.7) return {};
   const int n = static_cast<int>(std::ceil(len / 0.1));
-  double tmin = 0.0, cmin = kInf;
+  double tmin = 0.0, cmin = std::numeric_limits<double>::infinity();
   for (int i = 0; i <= n; ++i) {
     const double t = double(i) / n;
     const double c = clearance_(a.head<2>() + t * d);
@@ -144,19 +142,20 @@ std::vector<Eigen::Vector3d> PathCentring::narrowsCentred(const Eigen::Vector3d&
   return via;
 }
 
-// The inner waypoints of the path (within revalidate_distance) moved away from the
+// The inner waypoints of the path (within `reach`) moved away from the
 // obstacles (centred()), each after its predecessor, and a waypoint added where a
 // segment passes a narrow place, in its middle (narrowsCentred()).
 void PathCentring::centrePath(std::vector<Eigen::Vector3d>& pts, const EdgeCheck& check, const Rect& area,
                               double yaw, long& checks) {
-  if (pts.size() >= 2 && inRect(area, pts[0])) {
+  if (pts.size() >= 2 && area.contains(pts[0].head<2>())) {
     if (const auto q = turnPlace(pts[0], yaw, pts[1], check, checks)) pts.insert(pts.begin() + 1, *q);
   }
   double along = 0.0;
   for (std::size_t k = 1; k < pts.size() && along < p_.reach; ++k) {
-    if (k + 1 < pts.size() && inRect(area, pts[k]) && inRect(area, pts[k - 1]) && inRect(area, pts[k + 1]))
+    const auto in = [&](std::size_t j) { return area.contains(pts[j].head<2>()); };
+    if (k + 1 < pts.size() && in(k) && in(k - 1) && in(k + 1))
       pts[k] = centred(pts[k - 1], pts[k], pts[k + 1], turnsInPlace(pts[k - 1], pts[k], pts[k + 1]), check, checks);
-    if (inRect(area, pts[k - 1]) && inRect(area, pts[k]))
+    if (in(k - 1) && in(k))
       if (const auto via = narrowsCentred(pts[k - 1], pts[k], check, checks); !via.empty()) {
         pts.insert(pts.begin() + static_cast<std::ptrdiff_t>(k), via.begin(), via.end());
         k += via.size() - 1;  // the last added; the old pts[k] is looked at next
@@ -166,6 +165,5 @@ void PathCentring::centrePath(std::vector<Eigen::Vector3d>& pts, const EdgeCheck
     along += (pts[k] - pts[k - 1]).norm();
   }
 }
-
 
 }  // namespace explore
