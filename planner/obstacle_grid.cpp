@@ -15,6 +15,14 @@ ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds)
   nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / p_.cell)));
   ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / p_.cell)));
   cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), Cell{});
+  if (points_) rises_.assign(cells_.size(), Rise{});
+}
+
+ObstacleGrid::Range ObstacleGrid::cellsTouching(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
+  return {std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / p_.cell))),
+          std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / p_.cell))),
+          std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - origin_.x()) / p_.cell))),
+          std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() - origin_.y()) / p_.cell)))};
 }
 
 bool ObstacleGrid::index(double x, double y, int& ix, int& iy) const {
@@ -28,37 +36,40 @@ bool ObstacleGrid::index(double x, double y, int& ix, int& iy) const {
 void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
   int ix, iy;
   if (!index(p.x(), p.y(), ix, iy)) return;
-  Cell& c = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+  Cell& c = cells_[at(ix, iy)];
   c.zmin = std::min(c.zmin, p.z());
   c.zmax = std::max(c.zmax, p.z());
+  if (!points_) return;
   // The point's place within the cell, rounded outwards to 1/255 of it.
+  Rise& r = rises_[at(ix, iy)];
   const double fx = std::clamp((p.x() - origin_.x()) / p_.cell - ix, 0.0, 1.0) * 255.0;
   const double fy = std::clamp((p.y() - origin_.y()) / p_.cell - iy, 0.0, 1.0) * 255.0;
   const auto lo = [](double f) { return static_cast<std::uint8_t>(std::floor(f)); };
   const auto hi = [](double f) { return static_cast<std::uint8_t>(std::min(255.0, std::ceil(f))); };
   const float h = static_cast<float>(p_.obstacle_height);
   if (p.z() > c.zmin + h) {
-    c.high.add(lo(fx), hi(fx), lo(fy), hi(fy));
+    r.high.add(lo(fx), hi(fx), lo(fy), hi(fy));
   } else {
-    c.low.add(lo(fx), hi(fx), lo(fy), hi(fy));
-    c.low_zmax = std::max(c.low_zmax, p.z());
+    r.low.add(lo(fx), hi(fx), lo(fy), hi(fy));
+    r.low_zmax = std::max(r.low_zmax, p.z());
   }
-  if (c.low_zmax > c.zmin + h) {  // zmin fell: some of `low` now rise above it
-    c.high.add(c.low);
-    c.low = Extent{};
-    c.low_zmax = -1e30f;
+  if (r.low_zmax > c.zmin + h) {  // zmin fell: some of `low` now rise above it
+    r.high.add(r.low);
+    r.low = Extent{};
+    r.low_zmax = -1e30f;
   }
 }
 
-ObstacleGrid::Box ObstacleGrid::boxOf(int ix, int iy, const Cell& c) const {
+ObstacleGrid::Box ObstacleGrid::boxOf(int ix, int iy) const {
   const Eigen::Vector2d corner = origin_ + Eigen::Vector2d(ix * p_.cell, iy * p_.cell);
-  if (!points_ || c.high.empty()) {
+  if (!points_ || rises_[at(ix, iy)].high.empty()) {
     const double h = 0.5 * p_.cell;
     return {corner + Eigen::Vector2d(h, h), Eigen::Vector2d(h, h)};
   }
+  const Extent& e = rises_[at(ix, iy)].high;
   const double k = p_.cell / 255.0;
-  const Eigen::Vector2d lo = corner + k * Eigen::Vector2d(c.high.x0, c.high.y0);
-  const Eigen::Vector2d hi = corner + k * Eigen::Vector2d(c.high.x1, c.high.y1);
+  const Eigen::Vector2d lo = corner + k * Eigen::Vector2d(e.x0, e.y0);
+  const Eigen::Vector2d hi = corner + k * Eigen::Vector2d(e.x1, e.y1);
   return {0.5 * (lo + hi), 0.5 * (hi - lo)};
 }
 
@@ -78,30 +89,24 @@ void ObstacleGrid::insert(const Scan& scan, double ground_z) {
 bool ObstacleGrid::obstacle(double x, double y) const {
   int ix, iy;
   if (!index(x, y, ix, iy)) return false;
-  return isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix]);
+  return isObstacle(cells_[at(ix, iy)]);
 }
 
 void ObstacleGrid::obstaclesNear(const Eigen::Vector2d& p, double radius, std::vector<Eigen::Vector2d>& out) const {
-  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - radius - origin_.x()) / p_.cell)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - radius - origin_.y()) / p_.cell)));
-  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + radius - origin_.x()) / p_.cell)));
-  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + radius - origin_.y()) / p_.cell)));
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix)
-      if (isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix]))
+  const Range r = cellsTouching({p.x() - radius, p.y() - radius}, {p.x() + radius, p.y() + radius});
+  for (int iy = r.y0; iy <= r.y1; ++iy)
+    for (int ix = r.x0; ix <= r.x1; ++ix)
+      if (isObstacle(cells_[at(ix, iy)]))
         out.push_back(origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell));
 }
 
 bool ObstacleGrid::anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) const {
   const Eigen::Vector2d v(-u.y(), u.x());
   const double ex = std::abs(u.x()) * hl + std::abs(v.x()) * hw, ey = std::abs(u.y()) * hl + std::abs(v.y()) * hw;
-  const int x0 = std::max(0, static_cast<int>(std::floor((c.x() - ex - origin_.x()) / p_.cell)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((c.y() - ey - origin_.y()) / p_.cell)));
-  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((c.x() + ex - origin_.x()) / p_.cell)));
-  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((c.y() + ey - origin_.y()) / p_.cell)));
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix) {
-      const Cell& cell = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
+  const Range r = cellsTouching({c.x() - ex, c.y() - ey}, {c.x() + ex, c.y() + ey});
+  for (int iy = r.y0; iy <= r.y1; ++iy)
+    for (int ix = r.x0; ix <= r.x1; ++ix) {
+      const Cell& cell = cells_[at(ix, iy)];
       if (!isObstacle(cell)) continue;
       if (!points_) {
         const Eigen::Vector2d d = origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell) - c;
@@ -110,7 +115,7 @@ bool ObstacleGrid::anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u,
       }
       // The points' box against the rectangle: they overlap unless an axis of either
       // separates them (strictly inside, as a centre is read above).
-      const Box b = boxOf(ix, iy, cell);
+      const Box b = boxOf(ix, iy);
       const Eigen::Vector2d d = b.centre - c;
       if (std::abs(d.x()) >= ex + b.half.x() || std::abs(d.y()) >= ey + b.half.y()) continue;
       if (std::abs(d.dot(u)) >= hl + b.half.x() * std::abs(u.x()) + b.half.y() * std::abs(u.y())) continue;
@@ -121,28 +126,19 @@ bool ObstacleGrid::anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u,
 }
 
 void ObstacleGrid::boxesNear(const Eigen::Vector2d& p, double radius, std::vector<Box>& out) const {
-  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - radius - origin_.x()) / p_.cell)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - radius - origin_.y()) / p_.cell)));
-  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + radius - origin_.x()) / p_.cell)));
-  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + radius - origin_.y()) / p_.cell)));
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix) {
-      const Cell& cell = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
-      if (isObstacle(cell)) out.push_back(boxOf(ix, iy, cell));
-    }
+  const Range r = cellsTouching({p.x() - radius, p.y() - radius}, {p.x() + radius, p.y() + radius});
+  for (int iy = r.y0; iy <= r.y1; ++iy)
+    for (int ix = r.x0; ix <= r.x1; ++ix)
+      if (isObstacle(cells_[at(ix, iy)])) out.push_back(boxOf(ix, iy));
 }
 
 double ObstacleGrid::distanceToNearest(const Eigen::Vector2d& p, double reach) const {
-  const int x0 = std::max(0, static_cast<int>(std::floor((p.x() - reach - origin_.x()) / p_.cell)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((p.y() - reach - origin_.y()) / p_.cell)));
-  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + reach - origin_.x()) / p_.cell)));
-  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + reach - origin_.y()) / p_.cell)));
+  const Range r = cellsTouching({p.x() - reach, p.y() - reach}, {p.x() + reach, p.y() + reach});
   double best2 = reach * reach;
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix) {
-      const Cell& cell = cells_[static_cast<std::size_t>(iy) * nx_ + ix];
-      if (!isObstacle(cell)) continue;
-      const Box b = boxOf(ix, iy, cell);
+  for (int iy = r.y0; iy <= r.y1; ++iy)
+    for (int ix = r.x0; ix <= r.x1; ++ix) {
+      if (!isObstacle(cells_[at(ix, iy)])) continue;
+      const Box b = boxOf(ix, iy);
       const Eigen::Vector2d d = ((p - b.centre).cwiseAbs() - b.half).cwiseMax(0.0);
       best2 = std::min(best2, d.squaredNorm());
     }
@@ -150,13 +146,10 @@ double ObstacleGrid::distanceToNearest(const Eigen::Vector2d& p, double reach) c
 }
 
 bool ObstacleGrid::anyCellIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
-  const int x0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / p_.cell)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / p_.cell)));
-  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - origin_.x()) / p_.cell)));
-  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() - origin_.y()) / p_.cell)));
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix)
-      if (isObstacle(cells_[static_cast<std::size_t>(iy) * nx_ + ix])) return true;
+  const Range r = cellsTouching(lo, hi);
+  for (int iy = r.y0; iy <= r.y1; ++iy)
+    for (int ix = r.x0; ix <= r.x1; ++ix)
+      if (isObstacle(cells_[at(ix, iy)])) return true;
   return false;
 }
 

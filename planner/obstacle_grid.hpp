@@ -93,22 +93,32 @@ class ObstacleGrid {
   struct Cell {
     float zmin = 1e30f;
     float zmax = -1e30f;
-    // Points more than obstacle_height above zmin (always: a point in `low` that is is
-    // moved with all of `low` into `high`, so `high` holds every one, plus some lower).
+  };
+  // Where a cell's points lie ("points" walls only): `high` holds every point more than
+  // obstacle_height above the cell's zmin (and some lower: a point of `low` that comes to
+  // rise above zmin moves into `high` with all of `low`), `low` the others.
+  struct Rise {
     Extent high;
-    Extent low;               // the others
+    Extent low;
     float low_zmax = -1e30f;  // highest point in `low`
   };
+  // Clamped index ranges of the cells that the box lo..hi touches; empty if none.
+  struct Range {
+    int x0, y0, x1, y1;
+  };
+  Range cellsTouching(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   bool index(double x, double y, int& ix, int& iy) const;
   bool isObstacle(const Cell& c) const { return c.zmax - c.zmin > p_.obstacle_height; }
+  std::size_t at(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
 
-  Box boxOf(int ix, int iy, const Cell& c) const;
+  Box boxOf(int ix, int iy) const;
 
   ObstacleGridParams p_;
   bool points_ = false;
   Eigen::Vector2d origin_;
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
+  std::vector<Rise> rises_;  // per cell, "points" walls only (empty otherwise)
 };
 
 }  // namespace explore
