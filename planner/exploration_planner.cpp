@@ -267,14 +267,12 @@ struct ExplorationPlanner::Impl {
       // turns on the spot: that node needs the turning circle (a zero-length check),
       // not only the body along the edges; else the edge out of the turn goes.
       along = 0.0;
-      const double cos_turn = std::cos(fp.turn_in_place_deg * kPi / 180.0);
       for (size_t k = 1; k + 1 < s.nodes.size() && along < pp.revalidate_distance; ++k) {
         const Eigen::Vector3d& a = graph.position(s.nodes[k - 1]);
         const Eigen::Vector3d& b = graph.position(s.nodes[k]);
         const Eigen::Vector3d& c = graph.position(s.nodes[k + 1]);
         along += (b - a).norm();
-        const Eigen::Vector2d in = (b - a).head<2>(), out = (c - b).head<2>();
-        if (in.norm() < 1e-6 || out.norm() < 1e-6 || in.normalized().dot(out.normalized()) >= cos_turn) continue;
+        if (!turnsInPlace(a, b, c, fp.turn_in_place_deg)) continue;
         if (!inRect(area, b) || (b - rp).head<2>().norm() <= protect) continue;
         ++stats.edge_checks;
         // With centring, the robot turns where the waypoint moves to.

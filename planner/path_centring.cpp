@@ -49,10 +49,11 @@ Eigen::Vector3d PathCentring::centred(const Eigen::Vector3d& prev, const Eigen::
   return p;
 }
 
-bool PathCentring::turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) const {
+bool turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                  double turn_in_place_deg) {
   const Eigen::Vector2d in = (b - a).head<2>(), out = (c - b).head<2>();
   if (in.norm() < 1e-6 || out.norm() < 1e-6) return false;
-  return in.normalized().dot(out.normalized()) < std::cos(p_.turn_in_place_deg * kPi / 180.0);
+  return in.normalized().dot(out.normalized()) < std::cos(turn_in_place_deg * kPi / 180.0);
 }
 
 // The robot at p (heading yaw) would turn in place towards `next` but its turning

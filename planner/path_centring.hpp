@@ -14,6 +14,11 @@
 
 namespace explore {
 
+// The path turns at b (between a and c) by more than turn_in_place_deg: the follower turns
+// on the spot there.
+bool turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                  double turn_in_place_deg);
+
 struct PathCentringParams {
   double shift = 0.0;            // m a waypoint may move (planner.centre_shift); 0: off
   double enough = 0.65;          // m from the nearest obstacle: far enough (planner.centre_enough)
@@ -43,8 +48,10 @@ class PathCentring {
   // with a run-up and run-out through it where there is room.
   void centrePath(std::vector<Eigen::Vector3d>& pts, const EdgeCheck& check, const Rect& area, double yaw,
                   long& checks);
-  // The path turns by more than turn_in_place_deg at b (between a and c).
-  bool turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) const;
+  // turnsInPlace() with the params' threshold.
+  bool turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) const {
+    return explore::turnsInPlace(a, b, c, p_.turn_in_place_deg);
+  }
 
  private:
   std::optional<Eigen::Vector3d> turnPlace(const Eigen::Vector3d& p, double yaw, const Eigen::Vector3d& next,

@@ -321,9 +321,9 @@ TEST(SafetyFilter, ClearanceIsTheGapToTheCellSquare) {
   EXPECT_NEAR(f.clearanceAt(view, &grid, at(0, 0.1, M_PI / 2), 3.0), 0.7, 1e-9);
 }
 
-TEST(SafetyFilter, AViewObstacleColumnCountsWithTheChosenShareOfItsCell) {
-  // 0.3 m map: a floor slab, free air above, and a wall column occupying x 1.2..1.5,
-  // y -0.3..0.3 (view cells centred at x = 1.35). The body's front is at x = 0.3.
+// A view of a 0.3 m map: a floor slab, free air above, and a wall column occupying
+// x 1.2..1.5, y -0.3..0.3 (view cells centred at x = 1.35).
+LocalView wallColumnView() {
   MapParams mp;
   mp.resolution = 0.3;
   OccupancyMap m(mp);
@@ -341,6 +341,12 @@ TEST(SafetyFilter, AViewObstacleColumnCountsWithTheChosenShareOfItsCell) {
   area.min = {-2.5, -2.5};
   area.max = {2.5, 2.5};
   view.build(m, area, 0.0);
+  return view;
+}
+
+TEST(SafetyFilter, AViewObstacleColumnCountsWithTheChosenShareOfItsCell) {
+  // The wall column's view cells are centred at x = 1.35; the body's front is at x = 0.3.
+  const LocalView view = wallColumnView();
   ASSERT_TRUE(view.cell(1.35, 0.15)->obstacle);
   for (const double extent : {1.0, 0.5, 0.0}) {
     SafetyParams sp;
@@ -350,7 +356,6 @@ TEST(SafetyFilter, AViewObstacleColumnCountsWithTheChosenShareOfItsCell) {
     EXPECT_NEAR(f.clearanceAt(view, nullptr, at(0, 0, 0), 3.0), 1.05 - extent * 0.15, 1e-6) << extent;
   }
 }
-
 
 TEST(SafetyFilter, WithPointWallsTheGapIsToTheFace) {
   const LocalView view;
@@ -371,25 +376,9 @@ TEST(SafetyFilter, WithPointWallsTheGapIsToTheFace) {
 }
 
 TEST(SafetyFilter, WithPointWallsAViewColumnHoldingGridObstaclesIsLeftToThem) {
-  // As above: a wall column of the view at x 1.2..1.5 (centre 1.35); the grid's points of
+  // The wall column of the view at x 1.2..1.5 (centre 1.35); the grid's points of
   // its face at x = 1.23 in one case, none in the other.
-  MapParams mp;
-  mp.resolution = 0.3;
-  OccupancyMap m(mp);
-  octomap::OcTree& t = m.tree();
-  for (double x = -2.85; x < 3; x += 0.3)
-    for (double y = -2.85; y < 3; y += 0.3)
-      for (double z = -0.15; z < 2.7; z += 0.3) {
-        const bool wall = x > 1.2 && x < 1.5 && y > -0.3 && y < 0.3;
-        const bool occupied = z < 0 || wall;
-        t.setNodeValue(t.coordToKey(x, y, z), occupied ? t.getClampingThresMaxLog() : t.getClampingThresMinLog(), true);
-      }
-  t.updateInnerOccupancy();
-  LocalView view;
-  Rect area;
-  area.min = {-2.5, -2.5};
-  area.max = {2.5, 2.5};
-  view.build(m, area, 0.0);
+  const LocalView view = wallColumnView();
   ASSERT_TRUE(view.cell(1.35, 0.15)->obstacle);
   ObstacleGridParams gp = grid01();
   gp.walls = "points";
