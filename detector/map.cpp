@@ -10,8 +10,10 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
-#include <vector>
+#include <memory>
 #include <stdexcept>
+#include <unordered_map>
+#include <vector>
 
 namespace explore {
 
@@ -86,6 +88,7 @@ void OccupancyMap::insertScanReference(const Scan& scan) {
   tree_->insertPointCloud(cloud, o, params_.max_range, /*lazy_eval=*/false, /*discretize=*/false);
   known_volume_size_ = SIZE_MAX;  // recompute on the next knownVolume()
   invalidateLog();
+  forgetClamped();
 }
 
 void OccupancyMap::invalidateLog() {
@@ -134,7 +137,57 @@ struct OccupancyMapCellBuffer {
 };
 }  // namespace
 
+// Which voxels are known to sit at a clamping bound: a free update of a voxel at
+// clamp_min, or an occupied one of a voxel at clamp_max, changes nothing (octomap's
+// early abort, BatchUpdater::aborted), so the insertion drops such items before it
+// sorts them and walks the tree. Kept by the tree update itself, voxel by voxel, from
+// the values it reads and writes; cleared whenever the tree may change another way
+// (reference insertion, direct edits). Conservative: a voxel not recorded is updated.
+// Indexed by Morton code: a block is the 32 x 32 x 32 voxels of one code prefix, its
+// cells in Morton order (the code's low 15 bits), so a lookup needs no key decoding.
+class ClampCache {
+ public:
+  static constexpr std::uint8_t kNone = 0, kAtMin = 1, kAtMax = 2;
+  std::uint8_t get(std::uint64_t code) {
+    std::uint8_t* b = block(code >> kBits, false);
+    return b != nullptr ? b[code & kMask] : kNone;
+  }
+  void set(std::uint64_t code, std::uint8_t v) {
+    std::uint8_t* b = block(code >> kBits, v != kNone);
+    if (b != nullptr) b[code & kMask] = v;
+  }
+  void clear() {
+    blocks_.clear();
+    for (Slot& s : slots_) s = Slot{};
+  }
+
+ private:
+  static constexpr unsigned kBits = 15;  // 5 levels of 3 bits
+  static constexpr std::uint64_t kMask = (std::uint64_t(1) << kBits) - 1;
+  std::uint8_t* block(std::uint64_t id, bool create) {
+    // A direct-mapped table of the blocks last used in front of the hash map: a scan's
+    // cells come in ray order, from a few dozen blocks in turn.
+    Slot& slot = slots_[(id * 0x9E3779B97F4A7C15ULL) >> (64 - kSlotBits)];
+    if (slot.id == id) return slot.block;
+    auto it = blocks_.find(id);
+    if (it == blocks_.end()) {
+      if (!create) return nullptr;
+      it = blocks_.emplace(id, std::make_unique<std::uint8_t[]>(std::size_t(1) << kBits)).first;  // zeroed
+    }
+    slot = {id, it->second.get()};
+    return slot.block;
+  }
+  static constexpr unsigned kSlotBits = 8;
+  struct Slot {
+    std::uint64_t id = ~std::uint64_t(0);
+    std::uint8_t* block = nullptr;
+  };
+  Slot slots_[std::size_t(1) << kSlotBits];
+  std::unordered_map<std::uint64_t, std::unique_ptr<std::uint8_t[]>> blocks_;
+};
+
 struct OccupancyMap::Scratch {
+  ClampCache clamped;              // voxels at a clamping bound (see ClampCache)
   std::vector<std::uint8_t> grid;  // 0 untouched, 1 free, 2 occupied (dense cube)
   int n = 0;                       // cube side in voxels
   OccupancyMapCellBuffer free_cells;
@@ -293,11 +346,16 @@ struct BatchUpdater {
   unsigned depth_max;
   float occ_thres;
   std::vector<std::uint32_t>& changed;  // columns of voxels whose state changed
+  ClampCache* clamped;                  // kept voxel by voxel from the values seen (or null)
   std::size_t new_leaves = 0;  // finest-depth nodes created (newly known voxels)
 
   // True when the update of this item cannot change a node of value lo (clamped).
   bool aborted(std::uint64_t item, float lo) const {
     return (item & kOccBit) ? lo >= cmax : lo <= cmin;
+  }
+  void record(std::uint64_t item, float lo) {
+    if (clamped == nullptr) return;
+    clamped->set(item & kCodeMask, lo <= cmin ? ClampCache::kAtMin : lo >= cmax ? ClampCache::kAtMax : ClampCache::kNone);
   }
 
   // Items [b, e) are sorted and all lie under `node` at `depth`. Returns true if
@@ -306,15 +364,23 @@ struct BatchUpdater {
     if (depth == depth_max) {  // one item per leaf: keys are unique
       new_leaves += just_created;
       const float lo = node->getLogOdds();
-      if (aborted(*b, lo)) return false;
+      if (aborted(*b, lo)) {
+        record(*b, lo);
+        return false;
+      }
       t.updateNodeLogOdds(node, (*b & kOccBit) ? hit : miss);
+      record(*b, node->getLogOdds());
       if (just_created || (lo >= occ_thres) != (node->getLogOdds() >= occ_thres)) changed.push_back(column(*b));
       return true;
     }
     if (!t.nodeHasChildren(node) && !just_created) {
       // An existing leaf above the finest depth (pruned): updateNode's early abort sees it.
       const float lo = node->getLogOdds();
-      e = std::remove_if(b, e, [&](std::uint64_t it) { return aborted(it, lo); });
+      e = std::remove_if(b, e, [&](std::uint64_t it) {
+        if (!aborted(it, lo)) return false;
+        record(it, lo);
+        return true;
+      });
       if (b == e) return false;
       t.expandNode(node);
     }
@@ -408,9 +474,11 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
       for (char f : part_overflow) overflow |= f != 0;
       for (std::size_t i = 0; i < m; ++i) hitKey(cloud[i]);
     }
+    const bool skip = params_.skip_clamped;
     auto takeFree = [&](const OccupancyMapCellBuffer& cells) {
       for (const auto& c : cells) {
-        if (S.grid[c.idx] == 1) S.items.push_back(c.code);  // occupied wins over free
+        // Occupied wins over free; a voxel at clamp_min would not change.
+        if (S.grid[c.idx] == 1 && !(skip && S.clamped.get(c.code) == ClampCache::kAtMin)) S.items.push_back(c.code);
         S.grid[c.idx] = 0;
       }
     };
@@ -419,7 +487,7 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
     else
       for (const auto& buf : S.parts) takeFree(buf);
     for (const auto& c : S.occ_cells) {
-      S.items.push_back(c.code | kOccBit);
+      if (!(skip && S.clamped.get(c.code) == ClampCache::kAtMax)) S.items.push_back(c.code | kOccBit);
       S.grid[c.idx] = 0;
     }
     if (overflow) {  // cannot happen by construction; stay correct anyway
@@ -478,6 +546,7 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
     // The first update creates the root (protected member): let octomap do that one.
     tree_->updateNode(unmorton(*b & kCodeMask), bool(*b & kOccBit), false);
     S.changed.push_back(column(*b));
+    S.clamped.clear();  // an empty tree: nothing recorded to keep
     volume_valid = false;
     ++b;
     if (b == e) return;
@@ -489,12 +558,17 @@ void OccupancyMap::insertScanFast(const Scan& scan) {
                   tree_->getClampingThresMaxLog(),
                   tree_->getTreeDepth(),
                   tree_->getOccupancyThresLog(),
-                  S.changed};
+                  S.changed,
+                  params_.skip_clamped ? &S.clamped : nullptr};
   up.apply(tree_->getRoot(), false, 0, b, e);
   if (volume_valid) {
     known_volume_ += double(up.new_leaves) * res * res * res;
     known_volume_size_ = tree_->size();
   }
+}
+
+void OccupancyMap::forgetClamped() {
+  if (scratch_) scratch_->clamped.clear();
 }
 
 CellState OccupancyMap::state(const Eigen::Vector3d& p) const {
@@ -537,6 +611,7 @@ double OccupancyMap::resolution() const { return tree_->getResolution(); }
 const octomap::OcTree& OccupancyMap::tree() const { return *tree_; }
 octomap::OcTree& OccupancyMap::tree() {
   invalidateLog();
+  forgetClamped();  // the edits may change any voxel
   return *tree_;
 }
 

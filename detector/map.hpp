@@ -26,6 +26,10 @@ struct MapParams {
   double clamp_max = 0.97;      // OctoMap default clamping, as DSVP
   double max_range = 15.0;      // m; CMU/DSVP mapping range: farther rays only clear
   bool fast_insert = true;      // flat key-set insertion (same tree as insertPointCloud)
+  // The fast insertion drops the updates of voxels it knows to sit at a clamping bound
+  // (a miss on a voxel at clamp_min, a hit on one at clamp_max: octomap's early abort
+  // leaves them as they are), before it sorts and applies the rest. Same tree either way.
+  bool skip_clamped = true;
   // Keep the voxels that ever held a LiDAR hit within max_range (OccupancyMap::hits),
   // for GainParams::hits_occlude (a run sets it from there; not a config key).
   bool record_hits = false;
@@ -40,6 +44,7 @@ struct MapParams {
     v("clamp_max", clamp_max);
     v("max_range", max_range);
     v("fast_insert", fast_insert);
+    v("skip_clamped", skip_clamped);
   }
 };
 
@@ -108,6 +113,7 @@ class OccupancyMap {
   std::uint64_t log_start_ = 0;
   std::uint64_t log_valid_from_ = 0;  // revisions before it: not known what changed
   void invalidateLog();
+  void forgetClamped();  // the fast insertion's record of clamped voxels (map.cpp)
   mutable double known_volume_ = 0.0;                 // cache of knownVolume()
   mutable std::size_t known_volume_size_ = SIZE_MAX;  // tree size it is valid for
 };

@@ -231,6 +231,32 @@ void BM_InsertWorld(benchmark::State& state) {
                  (fast ? " fast, " + std::to_string(threads) + " thread(s)" : " insertPointCloud"));
 }
 
+// The insertion as a run meets it: the scans of the poses near the start in turn into
+// one map that has seen two laps of them (so most of what a scan clears is free at
+// clamp_min), with the clamped voxels' updates dropped (arg 1: map.skip_clamped, the
+// default) or applied (arg 0). Both give the same tree (OccupancyMap test
+// FastInsertEqualsInsertPointCloudOnRepeatedScans); the sequence is the same for both.
+void BM_InsertSteadyWorld(benchmark::State& state) {
+  RealWorld& w = realWorld(int(state.range(0)));
+  MapParams mp = w.map;
+  mp.skip_clamped = state.range(1) != 0;
+  Lidar lidar(*w.scene, w.lidar, 1);
+  const std::size_t poses = std::min<std::size_t>(12, w.poses.size());
+  std::vector<Scan> scans;
+  for (std::size_t k = 0; k < poses; ++k) scans.push_back(lidar.scan(w.poses[k], 0.2 * double(k)));
+  OccupancyMap m(mp);
+  for (int lap = 0; lap < 2; ++lap)
+    for (const Scan& s : scans) m.insertScan(s);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    m.insertScan(scans[k]);
+    k = (k + 1) % scans.size();
+    benchmark::ClobberMemory();
+  }
+  state.counters["leaves"] = double(m.tree().getNumLeafNodes());
+  state.SetLabel(std::string(kWorlds[state.range(0)]) + (mp.skip_clamped ? " clamped skipped" : " all updates"));
+}
+
 // LocalView over 40 x 40 m around the start, from the scans of every candidate pose.
 void BM_LocalViewWorld(benchmark::State& state) {
   RealWorld& w = realWorld(int(state.range(0)));
@@ -320,6 +346,11 @@ void BM_LocalViewUpdateWorld(benchmark::State& state) {
 BENCHMARK(BM_InsertWorld)
     ->ArgsProduct({{0, 1, 2}, {0}, {1}})
     ->ArgsProduct({{0, 1, 2}, {1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minOf);
+BENCHMARK(BM_InsertSteadyWorld)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ComputeStatistics("min", minOf);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <random>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "synthetic_scan.hpp"
@@ -138,6 +139,59 @@ TEST(OccupancyMap, FastInsertEqualsInsertPointCloudOnRandomScans) {
       EXPECT_GT(fast.knownVolume(), 0.0);
     }
   }
+  }
+}
+
+// Many scans from a few poses: most voxels they clear reach clamp_min and the walls'
+// reach clamp_max, so the fast insertion drops their updates (map.skip_clamped). Still
+// the library's tree node for node after every scan (compared through the const tree:
+// the non-const one forgets what is clamped), with the skip off too, at 1 and 2
+// threads; and after direct edits that move clamped voxels off their bound (an
+// insertion that still dropped their updates would differ).
+TEST(OccupancyMap, FastInsertEqualsInsertPointCloudOnRepeatedScans) {
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    std::mt19937 rng(7);
+    const double res = 0.3;
+    const std::vector<Box> boxes = boxRoom(14, 10, 2.5, 6, rng);
+    MapParams all = params(res);
+    all.skip_clamped = false;
+    OccupancyMap ref(params(res)), fast(params(res)), full(all);
+    fast.setThreads(threads);
+    std::uniform_real_distribution<double> uyaw(-3.2, 3.2);
+    const Eigen::Vector3d at[3] = {{-3.1, -2.2, 0.75}, {2.4, 1.3, 0.75}, {0.2, 3.1, 0.8}};
+    for (int round = 0; round < 9; ++round) {
+      for (int k = 0; k < 3; ++k) {
+        Pose pose;
+        pose.position = at[k];
+        pose.yaw = uyaw(rng);
+        Scan s = syntheticScan(boxes, pose, 120);
+        addRandomRays(s, rng, res, 100);
+        ref.insertScanReference(s);
+        fast.insertScanFast(s);
+        full.insertScanFast(s);
+        const auto na = nodes(std::as_const(ref).tree());
+        ASSERT_EQ(na, nodes(std::as_const(fast).tree())) << "round " << round << " pose " << k;
+        ASSERT_EQ(na, nodes(std::as_const(full).tree())) << "round " << round << " pose " << k;
+      }
+      if (round == 5) {  // direct edits: 200 voxels at clamp_min set to log-odds 0
+        const octomap::OcTree& t = std::as_const(ref).tree();
+        std::vector<octomap::OcTreeKey> keys;
+        for (auto it = t.begin_leafs(16), end = t.end_leafs(); it != end && keys.size() < 200; ++it)
+          if (it->getLogOdds() <= t.getClampingThresMinLog()) keys.push_back(it.getKey());
+        ASSERT_EQ(keys.size(), 200u);
+        for (OccupancyMap* m : {&ref, &fast, &full})
+          for (const auto& key : keys) m->tree().setNodeValue(key, 0.0f);
+      }
+    }
+    const octomap::OcTree& t = std::as_const(ref).tree();
+    std::size_t at_min = 0, at_max = 0;
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+      at_min += it->getLogOdds() <= t.getClampingThresMinLog();
+      at_max += it->getLogOdds() >= t.getClampingThresMaxLog();
+    }
+    EXPECT_GT(at_min, 1000u);  // the skip had updates to drop
+    EXPECT_GT(at_max, 50u);
   }
 }
 
