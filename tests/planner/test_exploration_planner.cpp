@@ -741,8 +741,9 @@ TEST(ExplorationPlanner, CentringMovesATurnOffTheWallAndRunsThroughTheDoorsMiddl
   bool middle = false;
   for (std::size_t k = 1; k + 1 < path.size(); ++k) {
     const Eigen::Vector2d in = (path[k] - path[k - 1]).head<2>(), out = (path[k + 1] - path[k]).head<2>();
-    if (in.normalized().dot(out.normalized()) < 0.5)  // turned in place here: the circle fits
+    if (in.normalized().dot(out.normalized()) < 0.5) {  // turned in place here: the circle fits
       EXPECT_GE(world.clearance(path[k].head<2>()), 0.52) << k;
+    }
     // A waypoint in the door's middle (or its run-up or run-out).
     middle |= std::abs(path[k].x() - 5.0) < 0.011 && path[k].y() > -1.6 && path[k].y() < -0.4;
   }
