@@ -75,7 +75,8 @@ struct ExplorationPlanner::Impl {
   Impl(const PlannerParams& p, const FollowerParams& f)
       : pp(p),
         fp(f),
-        centring(PathCentringParams{p.centre_shift, p.centre_enough, p.revalidate_distance, f.turn_in_place_deg}),
+        centring(PathCentringParams{p.centre_shift, p.centre_enough, p.revalidate_distance, f.turn_in_place_deg,
+                                     p.turn_clearance}),
         graph(std::max(p.connect_radius, 0.5)),
         follower(f) {}
 

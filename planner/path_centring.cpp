@@ -70,7 +70,7 @@ std::optional<Eigen::Vector3d> PathCentring::turnPlace(const Eigen::Vector3d& p,
     return std::nullopt;
   if (clearance_(p.head<2>()) >= p_.enough) return std::nullopt;
   ++checks;
-  if (check(p, p)) return std::nullopt;
+  if (check(p, p) && clearance_(p.head<2>()) >= p_.turn_clearance) return std::nullopt;
   const double reach = 2.0 * p_.enough;
   const int n = static_cast<int>(std::floor(reach / 0.05 + 1e-9));
   std::vector<std::pair<double, Eigen::Vector2d>> cand;

@@ -24,6 +24,7 @@ struct PathCentringParams {
   double enough = 0.65;          // m from the nearest obstacle: far enough (planner.centre_enough)
   double reach = 6.0;            // m of the path centred (planner.revalidate_distance)
   double turn_in_place_deg = 60; // the follower turns on the spot above this (follower.turn_in_place_deg)
+  double turn_clearance = 0.0;   // m: below it the robot cannot turn where it stands (planner.turn_clearance)
 };
 
 class PathCentring {

@@ -52,6 +52,10 @@ struct PlannerParams {
   // could not turn into a door there (the safety layer refused the corners' swing).
   double centre_shift = 0.0;
   double centre_enough = 0.65;     // m from the nearest obstacle: far enough, not moved
+  // With centre_shift: a robot whose centre is nearer than this to the fine grid's
+  // obstacles cannot turn where it stands, whatever the view's turning circle says, and
+  // first drives ahead to where it can (the turn place). 0: the view's check alone.
+  double turn_clearance = 0.0;     // m
   // Our choice: frontier nodes farther than this from the robot (x,y) are not dropped when
   // the view refuses them; they are judged when the robot comes within it. The default is
   // the mapping range (map.max_range, 15 m): farther out the view holds only what grazing
@@ -113,6 +117,7 @@ struct PlannerParams {
     v("shortcut_max_skip", shortcut_max_skip);
     v("centre_shift", centre_shift);
     v("centre_enough", centre_enough);
+    v("turn_clearance", turn_clearance);
     v("frontier_check_range", frontier_check_range);
     v("frontier_check", frontier_check);
     v("goal_between_windows", goal_between_windows);

@@ -9,6 +9,7 @@ safety:
   side_clearance: 0.03 # beside the body 3 cm count as the clearance (0.1 m ahead and behind)
 planner:
   centre_shift: 0.4    # waypoints move to the middle of doors and corridors, turns where they fit
+  turn_clearance: 0.53 # no turn in place nearer a wall than the safety layer allows (0.42 m + 0.1 m)
 rrt:
   edge_check: view     # not DSVP's 0.5 m box over known free voxels: at 0.3 m voxels a door
                        # frame anywhere in a voxel leaves an 0.8-0.9 m door one or two free columns

@@ -75,5 +75,29 @@ TEST(PathCentring, ARobotThatCannotTurnWhereItStandsIsSentAheadFirst) {
   EXPECT_EQ(straight.size(), 2u);
 }
 
+// The view's turning circle passes 0.46 m from the wall (its 0.42 m circle fits), but the
+// safety layer keeps 0.1 m more: with turn_clearance 0.53 the robot is sent ahead first,
+// without it (0, the default) it turns where it stands.
+TEST(PathCentring, TurnClearanceOverridesALenientTurnCheck) {
+  const EdgeCheck lenient = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    if ((a - b).norm() < 1e-9) return wallClearance(a.head<2>()) >= 0.42;
+    return a.y() <= 0.6 + 1e-9 && b.y() <= 0.6 + 1e-9;
+  };
+  long checks = 0;
+  for (double tc : {0.0, 0.53}) {
+    PathCentring c(PathCentringParams{0.4, 0.65, 6.0, 60.0, tc});
+    c.setClearance(wallClearance);
+    std::vector<Eigen::Vector3d> path{{2, 0.44, 0.75}, {8, 0.0, 0.75}};  // heading west, 0.46 m off
+    c.centrePath(path, lenient, everywhere(), M_PI, checks);
+    if (tc == 0.0) {
+      EXPECT_EQ(path.size(), 2u);
+    } else {
+      ASSERT_EQ(path.size(), 3u);
+      EXPECT_LT(path[1].x(), 2.0);
+      EXPECT_GE(wallClearance(path[1].head<2>()), 0.65 - 1e-9);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace explore

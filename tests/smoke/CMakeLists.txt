@@ -70,7 +70,7 @@ foreach(detector ada dsvp)
       -DEXPLORE=$<TARGET_FILE:explore_cli>
       -DWORLD=office -DDETECTOR=${detector} -DSEED=5 -DDURATION=${SMOKE_DURATION}
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/office-narrow-doors_${detector}
-      -DMIN_VOLUME=700  # measured: ada 800.4, dsvp 800.8 m^3
+      -DMIN_VOLUME=700  # measured: ada 794.6, dsvp 771.5 m^3 (3 rooms each)
       -DALLOW_STUCK=ON
       -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/narrow-doors.yaml
       -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
