@@ -68,9 +68,14 @@ std::optional<Eigen::Vector3d> PathCentring::turnPlace(const Eigen::Vector3d& p,
   const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw)), out = (next - p).head<2>();
   if (out.norm() < 1e-6 || heading.dot(out.normalized()) >= std::cos(p_.turn_in_place_deg * kPi / 180.0))
     return std::nullopt;
-  if (clearance_(p.head<2>()) >= p_.enough) return std::nullopt;
-  ++checks;
-  if (check(p, p) && clearance_(p.head<2>()) >= p_.turn_clearance) return std::nullopt;
+  // It can turn here when far enough from the obstacles, or when not nearer than
+  // turn_clearance and the turning circle passes the check (asked only then).
+  const double c0 = clearance_(p.head<2>());
+  if (c0 >= p_.enough) return std::nullopt;
+  if (c0 >= p_.turn_clearance) {
+    ++checks;
+    if (check(p, p)) return std::nullopt;
+  }
   const double reach = 2.0 * p_.enough;
   const int n = static_cast<int>(std::floor(reach / 0.05 + 1e-9));
   std::vector<std::pair<double, Eigen::Vector2d>> cand;
