@@ -37,6 +37,10 @@ void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
   int ix, iy;
   if (!index(p.x(), p.y(), ix, iy)) return;
   Cell& c = cells_[at(ix, iy)];
+  if (c.zmin < band_lo_ || c.zmax > band_hi_) {  // another level's points (levels)
+    c = Cell{};
+    if (points_) rises_[at(ix, iy)] = Rise{};
+  }
   c.zmin = std::min(c.zmin, p.z());
   c.zmax = std::max(c.zmax, p.z());
   if (!points_) return;
@@ -77,6 +81,7 @@ void ObstacleGrid::insert(const Scan& scan, double ground_z) {
   const Eigen::Vector3f o = scan.origin().cast<float>();
   const float r2 = static_cast<float>(p_.max_range * p_.max_range);
   const float lo = static_cast<float>(ground_z - p_.band_below), hi = static_cast<float>(ground_z + p_.band_above);
+  if (p_.levels) band_lo_ = lo, band_hi_ = hi;
   for (const ScanRay& r : scan.rays) {
     if (!r.hit) continue;
     const Eigen::Vector3f& q = r.p_world;

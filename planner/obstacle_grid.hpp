@@ -34,6 +34,13 @@ struct ObstacleGridParams {
   // layer). Our option, off: a door frame falls anywhere within its 0.1 m cell and its
   // 0.3 m view column, so an 0.8 m door read 0.5-0.7 m wide (issue 13's office).
   std::string walls = "cell";
+  // Our option, off: the cells hold one level at a time. A cell whose points lie outside the
+  // band of the scan that brings it a new point (another level's) is emptied first, and an
+  // obstacle counts only where its points reach into the band of the latest scan. Without
+  // it a cell keeps every point it ever got: in the garage the cells beyond the ramp's
+  // crest held deck 0's floor (z 0.45, seen from there) and deck 1's (3.95, seen from the
+  // crest), a 3.5 m "wall" that refused every edge onto deck 1 (logged; README).
+  bool levels = false;
 
   template <class V>
   void visit(V& v) {
@@ -43,6 +50,7 @@ struct ObstacleGridParams {
     v("band_above", band_above);
     v("max_range", max_range);
     v("walls", walls);
+    v("levels", levels);
   }
 };
 
@@ -108,7 +116,9 @@ class ObstacleGrid {
   };
   Range cellsTouching(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   bool index(double x, double y, int& ix, int& iy) const;
-  bool isObstacle(const Cell& c) const { return c.zmax - c.zmin > p_.obstacle_height; }
+  bool isObstacle(const Cell& c) const {
+    return c.zmax - c.zmin > p_.obstacle_height && c.zmax >= band_lo_ && c.zmin <= band_hi_;
+  }
   std::size_t at(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
 
   Box boxOf(int ix, int iy) const;
@@ -119,6 +129,8 @@ class ObstacleGrid {
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
   std::vector<Rise> rises_;  // per cell, "points" walls only (empty otherwise)
+  // The band of the latest scan (ObstacleGridParams::levels; unbounded without it).
+  float band_lo_ = -1e30f, band_hi_ = 1e30f;
 };
 
 }  // namespace explore

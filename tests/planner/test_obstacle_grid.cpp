@@ -75,6 +75,43 @@ TEST(ObstacleGrid, InsertKeepsTheBandAndRangeAroundTheRobot) {
   EXPECT_FALSE(g.obstacle(6.05, 0.05));
 }
 
+// obstacle_grid.levels: the garage's cells beyond a ramp's crest held deck 0's floor (seen
+// from deck 0) and deck 1's (seen from the crest), a 3.5 m "wall" on deck 1.
+TEST(ObstacleGrid, LevelsKeepOneLevelPerCell) {
+  for (const bool levels : {false, true}) {
+    ObstacleGridParams gp;
+    gp.levels = levels;
+    gp.walls = levels ? "points" : "cell";  // both layouts of the cells
+    ObstacleGrid g(gp, bounds(-50, -50, 50, 50));
+    Scan below;  // the robot on deck 0 (ground 0.45): the floor at x 2, a car's side at x 4
+    below.sensor_pose.position = {0, 0, 1.2};
+    below.rays = {hit(2.05f, 0.05f, 0.45f), hit(4.05f, 0.05f, 0.45f), hit(4.05f, 0.05f, 1.2f)};
+    g.insert(below, 0.45);
+    EXPECT_TRUE(g.obstacle(4.05, 0.05));
+    Scan above;  // on deck 1 (ground 3.95): its floor at x 2; nothing new at x 4
+    above.sensor_pose.position = {0, 0, 4.7};
+    above.rays = {hit(2.05f, 0.05f, 3.95f), hit(2.08f, 0.05f, 3.96f)};
+    g.insert(above, 3.95);
+    // Deck 0's floor and deck 1's in one cell: a wall only when the cell keeps every level.
+    EXPECT_EQ(g.obstacle(2.05, 0.05), !levels) << levels;
+    // The car on deck 0, 2.75 m below the robot's band: no obstacle for it on deck 1.
+    EXPECT_EQ(g.obstacle(4.05, 0.05), !levels) << levels;
+    // Back on deck 0 the car counts again (its points reach into the band), and a wall
+    // seen from both levels stays a wall.
+    Scan back;
+    back.sensor_pose.position = {0, 0, 1.2};
+    back.rays = {hit(6.05f, 0.05f, 0.45f), hit(6.05f, 0.05f, 1.4f)};
+    g.insert(back, 0.45);
+    EXPECT_TRUE(g.obstacle(4.05, 0.05));
+    EXPECT_TRUE(g.obstacle(6.05, 0.05));
+    Scan up;
+    up.sensor_pose.position = {0, 0, 2.0};
+    up.rays = {hit(6.05f, 0.05f, 1.5f), hit(6.05f, 0.05f, 2.2f)};
+    g.insert(up, 1.3);  // half way up a ramp: the wall's points of both scans are in its band
+    EXPECT_TRUE(g.obstacle(6.05, 0.05));
+  }
+}
+
 TEST(ObstacleGrid, ObstaclesNearMatchesBruteForce) {
   ObstacleGridParams gp;
   gp.cell = 0.2;  // the brute force below steps 0.2 m cells
