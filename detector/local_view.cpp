@@ -183,6 +183,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   const long kob0 = long(std::floor(f * (ref_z + P.obstacle_height))) - kz0;
   const long kob1 = long(std::floor(f * (ref_z + P.vehicle_height))) - kz0;
   const double tan_cone = std::tan(P.max_slope_deg * kPi / 180.0);
+  const octomap::OcTree* hits = P.hit_surfaces ? map.hits() : nullptr;
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
       const std::uint8_t* col = &column_[(std::size_t(iy) * nx_ + ix) * nz];
@@ -228,9 +229,14 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
           best_clear = cone >= 0 ? cone_clear : cone_any_clear;
         }
       }
+      if (best < 0 && !c.obstacle && hits != nullptr) {
+        best = hitSurface(*hits, ix, iy, kz0, nz, col, zlo, zhi, ref_z, best_clear);
+        c.from_hits = best >= 0;
+        stats_.hit_surfaces += c.from_hits;
+      }
       if (best >= 0) {
         c.known = true;
-        c.inferred = col[best] != kOcc;
+        c.inferred = col[best] != kOcc && !c.from_hits;
         c.z = float(double(kz0 + best + 1) * cell_);
         c.clearance = float(best_clear);
       }
@@ -361,6 +367,44 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   // ask for the same cells tens of thousands of times per window (DSVP's biased draws,
   // every edge step), but only a part of the view's cells.
   surface_.assign(cells_.size(), kNotComputed);
+}
+
+// The surface search of build() with the free voxels that held a hit taken for occupied
+// ones: the voxel index of the chosen surface (-1: none), its clearance in clear.
+int LocalView::hitSurface(const octomap::OcTree& hits, int ix, int iy, long kz0, int nz, const std::uint8_t* col,
+                          double zlo, double zhi, double ref_z, double& clear_out) const {
+  const long off = 32768;  // octomap's tree_max_val, as fillColumns
+  const TerrainParams& P = params_;
+  bool any_free = false;
+  for (int k = 0; k < nz && !any_free; ++k) any_free = col[k] == kFree;
+  if (!any_free) return -1;
+  const auto solid = [&](int k) {
+    if (col[k] == kOcc) return true;
+    if (col[k] != kFree) return false;
+    const octomap::OcTreeKey key(octomap::key_type(kx0_ + ix + off), octomap::key_type(ky0_ + iy + off),
+                                 octomap::key_type(kz0 + k + off));
+    return hits.search(key) != nullptr;
+  };
+  int occ_above = nz, best = -1, best_any = -1;
+  double best_d = 1e300, best_any_d = 1e300, best_clear = 0.0, best_any_clear = 0.0;
+  bool above_solid = false;  // solid(k + 1)
+  for (int k = nz - 1; k >= 0; --k) {
+    const bool s = solid(k);
+    if (s && k + 1 < nz && col[k + 1] == kFree && !above_solid) {
+      const double top = double(kz0 + k + 1) * cell_;
+      const double clear = double(occ_above - (k + 1)) * cell_;
+      if (top >= zlo && top <= zhi) {
+        const double d = std::abs(top - ref_z);
+        if (clear >= P.vehicle_height && d < best_d) best_d = d, best = k, best_clear = clear;
+        if (d < best_any_d) best_any_d = d, best_any = k, best_any_clear = clear;
+      }
+    }
+    if (s) occ_above = k;
+    above_solid = s;
+  }
+  if (best < 0) best = best_any, best_clear = best_any_clear;
+  clear_out = best_clear;
+  return best;
 }
 
 std::optional<double> LocalView::surfaceHeight(double x, double y) const {

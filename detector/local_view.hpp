@@ -50,6 +50,13 @@ struct TerrainParams {
   // 0.943), the Table I world (README, Known limits).
   double search_up_far = 0.0;
   double search_down = 2.0;         // m below the reference level to look for a surface
+  // Our option, off: where a column holds no surface in the band (and is no obstacle), a
+  // free voxel that held a LiDAR hit (OccupancyMap::hits; the run records them when this
+  // is on), with free above, is taken for one. At 0.35 m a garage deck's 0.3 m slab lies
+  // in two voxels that are both more air than slab, and both are voted free by the rays
+  // passing through them, so the deck beyond a ramp's crest had no surface in the view
+  // (README, Known limits).
+  bool hit_surfaces = false;
   double window_margin = 5.0;       // m beyond the detector window that the view covers
   double slope_radius = 0.9;        // m; plane-fit neighbourhood for the slope (averages out
                                     // the voxel staircase of a ramp)
@@ -71,6 +78,7 @@ struct TerrainParams {
     v("search_up", search_up);
     v("search_up_far", search_up_far);
     v("search_down", search_down);
+    v("hit_surfaces", hit_surfaces);
     v("window_margin", window_margin);
     v("slope_radius", slope_radius);
     v("incremental", incremental);
@@ -86,6 +94,7 @@ struct SurfaceCell {
   bool traversable = false;  // known, slope ok, clearance ok, no step to a neighbour
   bool obstacle = false;     // no surface, but occupied voxels at vehicle level (a wall)
   bool inferred = false;     // surface is free space above an unknown voxel (not a hit)
+  bool from_hits = false;    // surface is a free voxel that held a hit (hit_surfaces)
 };
 
 // Obstacles finer than the view's cells (in a run: the safety layer's 0.1 m grid of raw
@@ -121,6 +130,7 @@ class LocalView {
     long incremental = 0;   // builds that reused the last one's unchanged columns
     long tiles_filled = 0;  // 8 x 8 column tiles descended into by incremental builds
     long tiles_total = 0;   // tiles of those builds' boxes
+    long hit_surfaces = 0;  // cells whose surface came from the hits (hit_surfaces)
   };
   const BuildStats& buildStats() const { return stats_; }
   const Rect& area() const { return area_; }
@@ -191,6 +201,8 @@ class LocalView {
   std::optional<double> footprintSurfaceAt(int ix, int iy) const;
   std::optional<double> computeFootprintSurface(int ix, int iy) const;
   bool nodeValidAt(int ix, int iy) const;
+  int hitSurface(const octomap::OcTree& hits, int ix, int iy, long kz0, int nz, const std::uint8_t* col, double zlo,
+                 double zhi, double ref_z, double& clear_out) const;
   // The footprint around (ix, iy) lies inside the grid.
   bool interior(int ix, int iy) const;
 };

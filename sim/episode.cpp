@@ -190,7 +190,7 @@ class Episode {
         vehicle_(world.mesh, world.start, config.vehicle),
         map_([&config] {
           MapParams m = config.map;
-          m.record_hits = config.gain.hits_occlude;
+          m.record_hits = config.gain.hits_occlude || config.terrain.hit_surfaces;
           return m;
         }()),
         scoring_(world, config),

@@ -605,6 +605,53 @@ TEST(LocalView, FloorSeenOnlyAsFreeSpaceAboveUnknownIsASurface) {
   EXPECT_TRUE(v.edgeTraversable({-3, -3, 0}, {3, 3, 0}));
 }
 
+// terrain.hit_surfaces: a deck beyond a ramp's crest whose thin slab reads free in every
+// voxel (seen from below and voted free by the rays through it) but held the hits of its
+// floor is a surface where the column has none; elsewhere the view is as without.
+TEST(LocalView, AFreeVoxelThatHeldHitsIsASurfaceWhereTheColumnHasNone) {
+  const double r = 0.35, top = 11 * r;  // 3.85 m: the deck's floor, a voxel face
+  MapParams mp = params(r);
+  mp.record_hits = true;
+  OccupancyMap m(mp);
+  Scan s;  // the deck's floor hit from above, x 1.2 .. 6, y -2 .. 2
+  s.sensor_pose.position = {3.0, 0.0, 5.0};
+  for (double x = 1.2; x < 6.0; x += 0.1)
+    for (double y = -2.0; y < 2.0; y += 0.1) {
+      ScanRay ray;
+      ray.hit = true;
+      ray.p_world = Eigen::Vector3f(float(x), float(y), float(top - 0.05));
+      ray.range = (ray.p_world.cast<double>() - s.origin()).cast<float>().norm();
+      s.rays.push_back(ray);
+    }
+  m.insertScan(s);
+  ASSERT_NE(m.hits(), nullptr);
+  fill(m, {-3.5, -3, top - r}, {1.05, 3, top}, true);     // the crest the robot stands on
+  fill(m, {-3.5, -3, top}, {6.3, 3, top + 2.5}, false);   // air above both
+  fill(m, {1.05, -3, 0.7}, {6.3, 3, top}, false);         // the deck's slab and the air below, free
+  for (const bool on : {false, true}) {
+    TerrainParams tp;
+    tp.hit_surfaces = on;
+    LocalView v(tp);
+    v.build(m, rect(-3, -3, 6, 3), top, Eigen::Vector2d(0.0, 0.0));
+    const SurfaceCell* deck = v.cell(3.0, 0.0);
+    ASSERT_NE(deck, nullptr);
+    EXPECT_EQ(deck->known, on);
+    EXPECT_EQ(deck->from_hits, on);
+    if (on) {
+      EXPECT_NEAR(deck->z, top, 1e-6);
+      EXPECT_FALSE(deck->inferred);
+      EXPECT_TRUE(deck->traversable);
+    }
+    EXPECT_EQ(v.edgeTraversable({0.0, 0.0, top + 0.75}, {3.0, 0.0, top + 0.75}), on) << on;
+    // Where the column has a surface of its own nothing changes: the crest.
+    EXPECT_NEAR(v.cell(-1.0, 0.0)->z, top, 1e-6);
+    EXPECT_FALSE(v.cell(-1.0, 0.0)->from_hits);
+    // A free column without hits stays without a surface (y 2.5: no ray ended there).
+    EXPECT_FALSE(v.cell(3.0, 2.5)->known);
+    EXPECT_EQ(v.buildStats().hit_surfaces > 0, on);
+  }
+}
+
 TEST(LocalView, EmptyAreaAndEmptyMap) {
   OccupancyMap m(params(0.3));
   LocalView v;
