@@ -140,6 +140,23 @@ TEST(Config, PlannerAndSafetyChoicesRangeChecked) {
   EXPECT_EQ(errorOf("obstacle_grid:\n  walls: points\n"), "");
 }
 
+// The option sets of config/options load, and set what their comments say.
+TEST(Config, OptionFilesLoad) {
+  Config c;
+  applyConfigFile(c, std::string(EXPLORE_SOURCE_DIR) + "/config/options/multi-level.yaml");
+  EXPECT_TRUE(c.obstacle_grid.levels);
+  EXPECT_TRUE(c.terrain.hit_surfaces);
+  EXPECT_TRUE(c.gain.hits_occlude);
+  Config n;
+  applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
+  EXPECT_EQ(n.obstacle_grid.walls, "points");
+  EXPECT_FALSE(n.obstacle_grid.levels);
+  std::string e = errorOf("obstacle_grid:\n  levels: 2\n");
+  EXPECT_NE(e.find("obstacle_grid.levels"), std::string::npos) << e;
+  e = errorOf("terrain:\n  hit_surfaces: maybe\n");
+  EXPECT_NE(e.find("terrain.hit_surfaces"), std::string::npos) << e;
+}
+
 TEST(Config, EmbreeIsaChecked) {
   const std::string e = errorOf("lidar:\n  embree_isa: avx3\n");
   EXPECT_NE(e.find("lidar.embree_isa"), std::string::npos) << e;
