@@ -16,6 +16,8 @@ ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds)
   ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / p_.cell)));
   cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), Cell{});
   if (points_) rises_.assign(cells_.size(), Rise{});
+  if (p_.levels < 0.0) throw std::invalid_argument("obstacle grid: levels must be >= 0");
+  if (p_.levels > 0.0) levels_.assign(cells_.size(), 0.0f);
 }
 
 ObstacleGrid::Range ObstacleGrid::cellsTouching(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
@@ -37,9 +39,13 @@ void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
   int ix, iy;
   if (!index(p.x(), p.y(), ix, iy)) return;
   Cell& c = cells_[at(ix, iy)];
-  if (c.zmin < band_lo_ || c.zmax > band_hi_) {  // another level's points (levels)
-    c = Cell{};
-    if (points_) rises_[at(ix, iy)] = Rise{};
+  if (!levels_.empty()) {
+    float& level = levels_[at(ix, iy)];
+    if (c.zmax >= c.zmin && std::abs(level - ground_) > static_cast<float>(p_.levels)) {
+      c = Cell{};  // another level's points
+      if (points_) rises_[at(ix, iy)] = Rise{};
+    }
+    if (c.zmax < c.zmin) level = ground_;  // the cell's first point
   }
   c.zmin = std::min(c.zmin, p.z());
   c.zmax = std::max(c.zmax, p.z());
@@ -81,7 +87,7 @@ void ObstacleGrid::insert(const Scan& scan, double ground_z) {
   const Eigen::Vector3f o = scan.origin().cast<float>();
   const float r2 = static_cast<float>(p_.max_range * p_.max_range);
   const float lo = static_cast<float>(ground_z - p_.band_below), hi = static_cast<float>(ground_z + p_.band_above);
-  if (p_.levels) band_lo_ = lo, band_hi_ = hi;
+  if (p_.levels > 0.0) ground_ = static_cast<float>(ground_z);
   for (const ScanRay& r : scan.rays) {
     if (!r.hit) continue;
     const Eigen::Vector3f& q = r.p_world;
@@ -94,14 +100,14 @@ void ObstacleGrid::insert(const Scan& scan, double ground_z) {
 bool ObstacleGrid::obstacle(double x, double y) const {
   int ix, iy;
   if (!index(x, y, ix, iy)) return false;
-  return isObstacle(cells_[at(ix, iy)]);
+  return isObstacle(at(ix, iy));
 }
 
 void ObstacleGrid::obstaclesNear(const Eigen::Vector2d& p, double radius, std::vector<Eigen::Vector2d>& out) const {
   const Range r = cellsTouching({p.x() - radius, p.y() - radius}, {p.x() + radius, p.y() + radius});
   for (int iy = r.y0; iy <= r.y1; ++iy)
     for (int ix = r.x0; ix <= r.x1; ++ix)
-      if (isObstacle(cells_[at(ix, iy)]))
+      if (isObstacle(at(ix, iy)))
         out.push_back(origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell));
 }
 
@@ -111,8 +117,7 @@ bool ObstacleGrid::anyInRect(const Eigen::Vector2d& c, const Eigen::Vector2d& u,
   const Range r = cellsTouching({c.x() - ex, c.y() - ey}, {c.x() + ex, c.y() + ey});
   for (int iy = r.y0; iy <= r.y1; ++iy)
     for (int ix = r.x0; ix <= r.x1; ++ix) {
-      const Cell& cell = cells_[at(ix, iy)];
-      if (!isObstacle(cell)) continue;
+      if (!isObstacle(at(ix, iy))) continue;
       if (!points_) {
         const Eigen::Vector2d d = origin_ + Eigen::Vector2d((ix + 0.5) * p_.cell, (iy + 0.5) * p_.cell) - c;
         if (std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw) return true;
@@ -134,7 +139,7 @@ void ObstacleGrid::boxesNear(const Eigen::Vector2d& p, double radius, std::vecto
   const Range r = cellsTouching({p.x() - radius, p.y() - radius}, {p.x() + radius, p.y() + radius});
   for (int iy = r.y0; iy <= r.y1; ++iy)
     for (int ix = r.x0; ix <= r.x1; ++ix)
-      if (isObstacle(cells_[at(ix, iy)])) out.push_back(boxOf(ix, iy));
+      if (isObstacle(at(ix, iy))) out.push_back(boxOf(ix, iy));
 }
 
 double ObstacleGrid::distanceToNearest(const Eigen::Vector2d& p, double reach) const {
@@ -142,7 +147,7 @@ double ObstacleGrid::distanceToNearest(const Eigen::Vector2d& p, double reach) c
   double best2 = reach * reach;
   for (int iy = r.y0; iy <= r.y1; ++iy)
     for (int ix = r.x0; ix <= r.x1; ++ix) {
-      if (!isObstacle(cells_[at(ix, iy)])) continue;
+      if (!isObstacle(at(ix, iy))) continue;
       const Box b = boxOf(ix, iy);
       const Eigen::Vector2d d = ((p - b.centre).cwiseAbs() - b.half).cwiseMax(0.0);
       best2 = std::min(best2, d.squaredNorm());
@@ -154,7 +159,7 @@ bool ObstacleGrid::anyCellIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& h
   const Range r = cellsTouching(lo, hi);
   for (int iy = r.y0; iy <= r.y1; ++iy)
     for (int ix = r.x0; ix <= r.x1; ++ix)
-      if (isObstacle(cells_[at(ix, iy)])) return true;
+      if (isObstacle(at(ix, iy))) return true;
   return false;
 }
 

@@ -9,6 +9,7 @@
 #include "detector/types.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,13 +35,16 @@ struct ObstacleGridParams {
   // layer). Our option, off: a door frame falls anywhere within its 0.1 m cell and its
   // 0.3 m view column, so an 0.8 m door read 0.5-0.7 m wide (issue 13's office).
   std::string walls = "cell";
-  // Our option, off: the cells hold one level at a time. A cell whose points lie outside the
-  // band of the scan that brings it a new point (another level's) is emptied first, and an
-  // obstacle counts only where its points reach into the band of the latest scan. Without
-  // it a cell keeps every point it ever got: in the garage the cells beyond the ramp's
-  // crest held deck 0's floor (z 0.45, seen from there) and deck 1's (3.95, seen from the
-  // crest), a 3.5 m "wall" that refused every edge onto deck 1 (logged; README).
-  bool levels = false;
+  // m; 0 (default): off. Our option: the cells hold one level at a time. Each cell keeps
+  // the robot's ground when its points came (the first of them); a new point from a scan
+  // taken more than this higher or lower empties it first, and its obstacle counts only
+  // while the robot's latest ground lies within this of that level (1.5: half the decks'
+  // 3 m between levels; at 1.0 a forest run hit a rock, DSVP seed 2). Without it a cell keeps
+  // every point it ever got: in the garage the cells beyond the ramp's crest held deck 0's
+  // floor (z 0.45, seen from there) and deck 1's (3.95, seen from the crest), a 3.5 m
+  // "wall" that refused every edge onto deck 1; in the decks the tall end of a ramp's wedge,
+  // seen from the deck below, was a wall under the ramp's top (logged; README).
+  double levels = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -116,8 +120,10 @@ class ObstacleGrid {
   };
   Range cellsTouching(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   bool index(double x, double y, int& ix, int& iy) const;
-  bool isObstacle(const Cell& c) const {
-    return c.zmax - c.zmin > p_.obstacle_height && c.zmax >= band_lo_ && c.zmin <= band_hi_;
+  bool isObstacle(std::size_t i) const {
+    const Cell& c = cells_[i];
+    return c.zmax - c.zmin > p_.obstacle_height &&
+           (levels_.empty() || std::abs(levels_[i] - ground_) <= static_cast<float>(p_.levels));
   }
   std::size_t at(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
 
@@ -129,8 +135,10 @@ class ObstacleGrid {
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
   std::vector<Rise> rises_;  // per cell, "points" walls only (empty otherwise)
-  // The band of the latest scan (ObstacleGridParams::levels; unbounded without it).
-  float band_lo_ = -1e30f, band_hi_ = 1e30f;
+  // ObstacleGridParams::levels: per cell the robot's ground when its points came (empty
+  // without the option), and the ground of the latest scan.
+  std::vector<float> levels_;
+  float ground_ = 0.0f;
 };
 
 }  // namespace explore

@@ -76,11 +76,12 @@ TEST(ObstacleGrid, InsertKeepsTheBandAndRangeAroundTheRobot) {
 }
 
 // obstacle_grid.levels: the garage's cells beyond a ramp's crest held deck 0's floor (seen
-// from deck 0) and deck 1's (seen from the crest), a 3.5 m "wall" on deck 1.
+// from deck 0) and deck 1's (seen from the crest), a 3.5 m "wall" on deck 1. A cell keeps
+// the ground it was seen from; another level's points are no obstacle and make way.
 TEST(ObstacleGrid, LevelsKeepOneLevelPerCell) {
   for (const bool levels : {false, true}) {
     ObstacleGridParams gp;
-    gp.levels = levels;
+    gp.levels = levels ? 1.5 : 0.0;
     gp.walls = levels ? "points" : "cell";  // both layouts of the cells
     ObstacleGrid g(gp, bounds(-50, -50, 50, 50));
     Scan below;  // the robot on deck 0 (ground 0.45): the floor at x 2, a car's side at x 4
@@ -109,6 +110,21 @@ TEST(ObstacleGrid, LevelsKeepOneLevelPerCell) {
     up.rays = {hit(6.05f, 0.05f, 1.5f), hit(6.05f, 0.05f, 2.2f)};
     g.insert(up, 1.3);  // half way up a ramp: the wall's points of both scans are in its band
     EXPECT_TRUE(g.obstacle(6.05, 0.05));
+    // The decks: a ramp's tall end (its wedge's face, 3.45-4.45 m, seen from the deck
+    // below at ground 3.45) lies under the ramp's top; from there (ground 5.5), with no new
+    // point in its cell, it is no wall. A robot back on that deck meets it again.
+    Scan deck;
+    deck.sensor_pose.position = {0, 0, 4.2};
+    deck.rays = {hit(8.05f, 0.05f, 3.45f), hit(8.05f, 0.05f, 4.45f)};
+    g.insert(deck, 3.45);
+    EXPECT_TRUE(g.obstacle(8.05, 0.05));
+    Scan top;
+    top.sensor_pose.position = {0, 0, 6.25};
+    top.rays = {hit(9.05f, 0.05f, 5.5f)};
+    g.insert(top, 5.5);
+    EXPECT_EQ(g.obstacle(8.05, 0.05), !levels) << levels;
+    g.insert(deck, 3.45);
+    EXPECT_TRUE(g.obstacle(8.05, 0.05));
   }
 }
 
