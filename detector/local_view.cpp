@@ -169,10 +169,11 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
 
   // Column extent in z (voxel indices): surfaces with their top in
   // [ref_z - search_down, ref_z + search_up], plus vehicle_height above for clearance.
-  const long kz0 = long(std::floor(f * (ref_z - P.search_down - cell_)));
+  const long kz0 = long(std::floor(f * (ref_z - std::max(P.search_down, P.follow_ground) - cell_)));
   // The cone (search_up_far) needs the robot's position: without one the band is flat.
   const double up_far = standing ? std::max(P.search_up, P.search_up_far) : P.search_up;
-  const long kz1 = long(std::floor(f * (ref_z + up_far + P.vehicle_height + cell_)));
+  // follow_ground looks for surfaces that far above the reference level too.
+  const long kz1 = long(std::floor(f * (ref_z + std::max(up_far, P.follow_ground) + P.vehicle_height + cell_)));
   const int nz = int(kz1 - kz0 + 1);
   fillColumns(map, kz0, nz);
 
@@ -184,6 +185,11 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   const long kob1 = long(std::floor(f * (ref_z + P.vehicle_height))) - kz0;
   const double tan_cone = std::tan(P.max_slope_deg * kPi / 180.0);
   const octomap::OcTree* hits = P.hit_surfaces ? map.hits() : nullptr;
+  const bool follow = P.follow_ground > 0.0;
+  if (follow) {
+    cand_.resize(cells_.size() * kMaxCandidates);
+    ncand_.assign(cells_.size(), 0);
+  }
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
       const std::uint8_t* col = &column_[(std::size_t(iy) * nx_ + ix) * nz];
@@ -197,6 +203,8 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
         cone_hi = ref_z + std::min(r * tan_cone, up_far);
       }
       SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
+      const std::size_t ci = std::size_t(iy) * nx_ + ix;
+      if (follow) ncand_[ci] = 0;
       int occ_above = nz;  // lowest occupied voxel index seen above the current one
       double best_d = 1e300, best_any_d = 1e300;
       int best = -1, best_any = -1, cone = -1, cone_any = -1;
@@ -206,6 +214,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
         if (k + 1 < nz && col[k + 1] == kFree) {
           const double top = double(kz0 + k + 1) * cell_;
           const double clear = double(occ_above - (k + 1)) * cell_;
+          if (follow && ncand_[ci] < kMaxCandidates) cand_[ci * kMaxCandidates + ncand_[ci]++] = {k, float(clear)};
           if (top >= zlo && top <= zhi) {
             const double d = std::abs(top - ref_z);
             if (clear >= P.vehicle_height && d < best_d) best_d = d, best = k, best_clear = clear;
@@ -241,6 +250,8 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
         c.clearance = float(best_clear);
       }
     }
+
+  if (follow) followGround(kz0, nz, ref_z);
 
   // Slope: least-squares plane over the known cells within slope_radius (sums from
   // summed-area tables, O(1) per cell); traversability.
@@ -367,6 +378,60 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
   // ask for the same cells tens of thousands of times per window (DSVP's biased draws,
   // every edge step), but only a part of the view's cells.
   surface_.assign(cells_.size(), kNotComputed);
+}
+
+// TerrainParams::follow_ground: from the cells at the robot's level, each neighbour (8
+// around) not yet reached takes, among its column's surfaces within follow_ground of the
+// reference level, the one nearest the cell it is reached from, if that lies within a
+// step (those with the vehicle's clearance first); breadth first, in index order.
+void LocalView::followGround(long kz0, int nz, double ref_z) {
+  const TerrainParams& P = params_;
+  const double step = stepLimit();
+  const double lo = ref_z - P.follow_ground, hi = ref_z + P.follow_ground;
+  flood_.assign(cells_.size(), 0);
+  queue_.clear();
+  for (std::size_t i = 0; i < cells_.size(); ++i)
+    if (cells_[i].known && std::abs(cells_[i].z - ref_z) <= step) {
+      flood_[i] = 1;
+      queue_.push_back(int(i));
+    }
+  for (std::size_t head = 0; head < queue_.size(); ++head) {
+    const int i = queue_[head];
+    const int ix = i % nx_, iy = i / nx_;
+    const double z = cells_[std::size_t(i)].z;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = ix + dx, y = iy + dy;
+        if ((dx == 0 && dy == 0) || x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+        const std::size_t n = std::size_t(y) * nx_ + x;
+        if (flood_[n] || cells_[n].obstacle) continue;
+        int best = -1, best_any = -1;
+        double best_d = 1e300, best_any_d = 1e300;
+        float best_clear = 0.0f, best_any_clear = 0.0f;
+        for (int j = 0; j < ncand_[n]; ++j) {
+          const Candidate& c = cand_[n * kMaxCandidates + std::size_t(j)];
+          const double top = double(kz0 + c.k + 1) * cell_;
+          const double d = std::abs(top - z);
+          if (top < lo || top > hi || d > step) continue;
+          if (c.clear >= P.vehicle_height && d < best_d) best_d = d, best = c.k, best_clear = c.clear;
+          if (d < best_any_d) best_any_d = d, best_any = c.k, best_any_clear = c.clear;
+        }
+        if (best < 0) best = best_any, best_clear = best_any_clear;
+        if (best < 0) continue;  // maybe from another neighbour
+        SurfaceCell& c = cells_[n];
+        const float top = float(double(kz0 + best + 1) * cell_);
+        if (!c.known || c.z != top) {
+          ++stats_.followed;
+          c.known = true;
+          c.z = top;
+          c.clearance = best_clear;
+          c.inferred = column_[n * std::size_t(nz) + std::size_t(best)] != kOcc;
+          c.from_hits = false;
+        }
+        flood_[n] = 1;
+        queue_.push_back(int(n));
+      }
+  }
 }
 
 // The surface search of build() with the free voxels that held a hit taken for occupied

@@ -50,6 +50,17 @@ struct TerrainParams {
   // 0.943), the Table I world (README, Known limits).
   double search_up_far = 0.0;
   double search_down = 2.0;         // m below the reference level to look for a surface
+  // m; 0 (default): each column takes the surface nearest the reference level (the flat
+  // band). Our option: the surfaces also follow the ground outward from the robot's level,
+  // up to this far above or below it. The cells at the robot's level (within a step of it)
+  // keep their surface; from them, a neighbour (no obstacle) takes the surface of its
+  // column nearest theirs where one lies within a step, whatever the band says, and so on
+  // (a flood fill in a fixed order). Up a ramp or a hill the view goes on past the band
+  // (search_up 1.5 m ended it 4 m up the hillside's 20 deg slope, and no node was sampled
+  // higher); once the robot is off the level below, a deck's columns beyond the ramp's
+  // top take the deck, not the floor under it (which had read as a 41-63 deg slope at the
+  // garage ramp's crest).
+  double follow_ground = 0.0;
   // Our option, off: where a column holds no surface in the band (and is no obstacle), a
   // free voxel that held a LiDAR hit (OccupancyMap::hits; the run records them when this
   // is on), with free above, is taken for one. At 0.35 m a garage deck's 0.3 m slab lies
@@ -78,6 +89,7 @@ struct TerrainParams {
     v("search_up", search_up);
     v("search_up_far", search_up_far);
     v("search_down", search_down);
+    v("follow_ground", follow_ground);
     v("hit_surfaces", hit_surfaces);
     v("window_margin", window_margin);
     v("slope_radius", slope_radius);
@@ -131,6 +143,7 @@ class LocalView {
     long tiles_filled = 0;  // 8 x 8 column tiles descended into by incremental builds
     long tiles_total = 0;   // tiles of those builds' boxes
     long hit_surfaces = 0;  // cells whose surface came from the hits (hit_surfaces)
+    long followed = 0;      // cells whose surface the ground's follow changed (follow_ground)
   };
   const BuildStats& buildStats() const { return stats_; }
   const Rect& area() const { return area_; }
@@ -190,6 +203,18 @@ class LocalView {
   std::vector<std::uint8_t> dirty_, tiles_;     // scratch: changed columns, tiles to fill
   BuildStats stats_;
   std::vector<double> sat_;                     // scratch: summed-area tables for the slope fit
+  // Scratch for follow_ground: each column's surfaces (voxel index of the top voxel below
+  // the free space, clearance), at most kMaxCandidates per column, top first.
+  static constexpr int kMaxCandidates = 8;
+  struct Candidate {
+    int k = -1;
+    float clear = 0.0f;
+  };
+  std::vector<Candidate> cand_;
+  std::vector<std::uint8_t> ncand_;
+  std::vector<std::uint8_t> flood_;
+  std::vector<int> queue_;
+  void followGround(long kz0, int nz, double ref_z);
 
   bool index(double x, double y, int& ix, int& iy) const;
   void fillColumns(const OccupancyMap& map, long kz0, int nz);

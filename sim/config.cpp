@@ -406,6 +406,8 @@ void validateConfig(const Config& c, const std::string& origin) {
   positive("terrain.max_step", c.terrain.max_step);
   nonneg("terrain.search_up", c.terrain.search_up);
   nonneg("terrain.search_down", c.terrain.search_down);
+  nonneg("terrain.follow_ground", c.terrain.follow_ground);
+  nonneg("obstacle_grid.levels", c.obstacle_grid.levels);
   positive("terrain.slope_radius", c.terrain.slope_radius);
   positive("render.voxel_m", c.render.voxel_m);
   positive("episode.duration_s", c.episode.duration_s);

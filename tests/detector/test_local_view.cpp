@@ -652,6 +652,54 @@ TEST(LocalView, AFreeVoxelThatHeldHitsIsASurfaceWhereTheColumnHasNone) {
   }
 }
 
+// terrain.follow_ground: a floor (z 0, x < 0), a ramp rising 3 m over 8.4 m (19.7 deg)
+// and, beyond its top, a deck at z 3 over the floor (the air between 0 and 2.7 m free).
+// The ramp is its surface voxels (seen from above; its inside unknown, as a LiDAR leaves it).
+void floorRampDeck(OccupancyMap& m) {
+  heightField(m, -4, 0, -3, 3, [](double, double) { return 0.0; });
+  for (double x = 0.15; x < 8.4; x += 0.3) {
+    const double h = x * 3.0 / 8.4, top = std::ceil(h / 0.3 - 1e-9) * 0.3;
+    fill(m, {x - 0.1, -3, top - 0.3}, {x + 0.1, 3, top}, true);
+    fill(m, {x - 0.1, -3, top}, {x + 0.1, 3, top + 3.0}, false);
+  }
+  fill(m, {8.4, -3, -1}, {13, 3, 0}, true);      // the floor under the deck
+  fill(m, {8.4, -3, 0}, {13, 3, 2.7}, false);    // the air under the deck
+  fill(m, {8.4, -3, 2.7}, {13, 3, 3.0}, true);   // the deck's slab
+  fill(m, {8.4, -3, 3.0}, {13, 3, 6.0}, false);  // the air above it
+}
+
+TEST(LocalView, FollowingTheGroundGoesUpARampPastTheBandAndOntoTheDeck) {
+  OccupancyMap m(params(0.3));
+  floorRampDeck(m);
+  for (const double follow : {0.0, 4.0}) {
+    TerrainParams tp;
+    tp.follow_ground = follow;
+    LocalView v(tp);
+    // On the floor: the ramp above the band (1.5 m) has a surface only when followed; the
+    // deck's columns keep the floor, at the robot's level.
+    v.build(m, rect(-3, -3, 12.5, 3), 0.0, Eigen::Vector2d(-1.5, 0.0));
+    const SurfaceCell* up = v.cell(7.0, 0.0);  // the ramp at 2.5 m
+    ASSERT_NE(up, nullptr);
+    EXPECT_EQ(up->known, follow > 0) << follow;
+    if (follow > 0) {
+      EXPECT_NEAR(up->z, 7.0 * 3.0 / 8.4, 0.31);
+      EXPECT_TRUE(up->traversable);
+      EXPECT_GT(v.buildStats().followed, 0);
+    }
+    EXPECT_EQ(v.edgeTraversable({4.5, 0.0, 2.35}, {6.5, 0.0, 3.05}), follow > 0) << follow;
+    EXPECT_NEAR(v.cell(10.0, 0.0)->z, 0.0, 1e-6) << follow;
+    // There the ramp's top meets the deck's columns read as the floor: no edge over it.
+    EXPECT_FALSE(v.edgeTraversable({7.0, 0.0, 3.25}, {9.5, 0.0, 3.75}));
+    EXPECT_NEAR(v.cell(-1.0, 0.0)->z, 0.0, 1e-6) << follow;
+    // Half way up (1.2 m), the deck's columns are nearer the floor below (1.2 m) than the
+    // deck (1.8 m): followed from the ramp's top, they are the deck.
+    v.build(m, rect(-3, -3, 12.5, 3), 1.2, Eigen::Vector2d(3.4, 0.0));
+    EXPECT_NEAR(v.cell(10.0, 0.0)->z, follow > 0 ? 3.0 : 0.0, 1e-6) << follow;
+    EXPECT_NEAR(v.cell(-1.0, 0.0)->z, 0.0, 1e-6) << follow;  // the floor is followed down to
+    EXPECT_EQ(v.edgeTraversable({8.0, 0.0, 3.6}, {10.5, 0.0, 3.75}), follow > 0) << follow;
+  }
+}
+
 TEST(LocalView, EmptyAreaAndEmptyMap) {
   OccupancyMap m(params(0.3));
   LocalView v;
