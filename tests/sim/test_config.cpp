@@ -144,15 +144,18 @@ TEST(Config, PlannerAndSafetyChoicesRangeChecked) {
 TEST(Config, OptionFilesLoad) {
   Config c;
   applyConfigFile(c, std::string(EXPLORE_SOURCE_DIR) + "/config/options/multi-level.yaml");
-  EXPECT_TRUE(c.obstacle_grid.levels);
+  EXPECT_EQ(c.obstacle_grid.levels, 1.5);
   EXPECT_TRUE(c.terrain.hit_surfaces);
-  EXPECT_TRUE(c.gain.hits_occlude);
+  EXPECT_EQ(c.terrain.follow_ground, 4.0);
+  EXPECT_FALSE(c.gain.hits_occlude);
   Config n;
   applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
   EXPECT_EQ(n.obstacle_grid.walls, "points");
-  EXPECT_FALSE(n.obstacle_grid.levels);
-  std::string e = errorOf("obstacle_grid:\n  levels: 2\n");
+  EXPECT_EQ(n.obstacle_grid.levels, 0.0);
+  std::string e = errorOf("obstacle_grid:\n  levels: -1\n");
   EXPECT_NE(e.find("obstacle_grid.levels"), std::string::npos) << e;
+  e = errorOf("terrain:\n  follow_ground: -4\n");
+  EXPECT_NE(e.find("terrain.follow_ground"), std::string::npos) << e;
   e = errorOf("terrain:\n  hit_surfaces: maybe\n");
   EXPECT_NE(e.find("terrain.hit_surfaces"), std::string::npos) << e;
 }

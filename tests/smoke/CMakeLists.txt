@@ -77,6 +77,27 @@ foreach(detector ada dsvp)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS smoke)
 endforeach()
 
+# The decks with config/options/multi-level.yaml, 300 s: the vehicle must reach deck 1
+# (Ada seed 3 at 231.0 s, DSVP seed 2 at 193.8 s when measured). The floor lies between
+# what 300 s explore without leaving deck 0 (2967.5 / 2988.9 m^3 at the defaults, seed 1)
+# and these runs (4446.4 / 4562.3 m^3).
+foreach(pair ada:3 dsvp:2)
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 detector)
+  list(GET pair 1 seed)
+  set(name smoke.decks-multi-level.${detector})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DEXPLORE=$<TARGET_FILE:explore_cli>
+      -DWORLD=decks -DDETECTOR=${detector} -DSEED=${seed} -DDURATION=300
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/decks-multi-level_${detector}
+      -DMIN_VOLUME=3500
+      -DREACH_LEVEL=1
+      -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/multi-level.yaml
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS smoke)
+endforeach()
+
 add_test(NAME smoke.cli
   COMMAND ${CMAKE_COMMAND}
     -DEXPLORE=$<TARGET_FILE:explore_cli>

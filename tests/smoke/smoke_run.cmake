@@ -1,6 +1,7 @@
 # One smoke run: explore run ... then assertions on summary.json and the run files.
 # Inputs: EXPLORE, WORLD, DETECTOR, SEED, DURATION, OUT, MIN_VOLUME; optional CONFIG (a
-# --config layer).
+# --config layer) and REACH_LEVEL (the index of a level of the world's `levels` that the
+# vehicle must have reached).
 foreach(v EXPLORE WORLD DETECTOR SEED DURATION OUT MIN_VOLUME)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "smoke_run.cmake: ${v} is not set")
@@ -50,6 +51,15 @@ if(volume LESS MIN_VOLUME)
 endif()
 if(windows LESS 1)
   string(APPEND failures "no detector window ran; ")
+endif()
+if(DEFINED REACH_LEVEL)
+  string(JSON reached_type ERROR_VARIABLE json_err TYPE "${json}" levels ${REACH_LEVEL} first_reached_s)
+  if(json_err OR NOT reached_type STREQUAL "NUMBER")
+    string(APPEND failures "level ${REACH_LEVEL} never reached; ")
+  else()
+    string(JSON reached GET "${json}" levels ${REACH_LEVEL} first_reached_s)
+    message(STATUS "${WORLD}/${DETECTOR}: level ${REACH_LEVEL} first reached at ${reached} s")
+  endif()
 endif()
 if(failures)
   message(FATAL_ERROR "${WORLD}/${DETECTOR}: ${failures}")
