@@ -12,6 +12,25 @@ namespace {
 constexpr std::uint8_t kUnknown = 0, kFree = 1, kOcc = 2;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kNotComputed = -std::numeric_limits<double>::infinity();  // surface_ memo
+constexpr long kKeyOffset = 32768;  // octomap's tree_max_val (16-level tree): key = index + offset
+
+// The surface nearest a height among those offered (voxel index k, distance d, clearance):
+// the nearest with `need` of clearance, else the nearest of all. build()'s band,
+// hitSurface and followGround choose so.
+struct NearestSurface {
+  double need;
+  int best = -1, any = -1;
+  double best_d = 1e300, any_d = 1e300, best_clear = 0.0, any_clear = 0.0;
+  void offer(int k, double d, double clear) {
+    if (clear >= need && d < best_d) best_d = d, best = k, best_clear = clear;
+    if (d < any_d) any_d = d, any = k, any_clear = clear;
+  }
+  // The chosen voxel index (-1: none offered) and its clearance.
+  int pick(double& clear) const {
+    clear = best >= 0 ? best_clear : any_clear;
+    return best >= 0 ? best : any;
+  }
+};
 
 // Writes the state of every map voxel in a box into dense columns (z fastest).
 struct ColumnFill {
@@ -78,7 +97,7 @@ bool LocalView::index(double x, double y, int& ix, int& iy) const {
 // way (tested against the rebuild).
 void LocalView::fillColumns(const OccupancyMap& map, long kz0, int nz) {
   const octomap::OcTree& tree = map.tree();
-  const long off = 32768;  // octomap's tree_max_val (16-level tree): key = index + off
+  const long off = kKeyOffset;
   const std::uint64_t revision = map.revision();
   const std::size_t n = std::size_t(nx_) * ny_ * nz;
   // One descent over the nodes that overlap the box; pruned leaves cover several cells.
@@ -202,13 +221,13 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
         const double r = (cellCentre(ix, iy) - *standing).norm();
         cone_hi = ref_z + std::min(r * tan_cone, up_far);
       }
-      SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
       const std::size_t ci = std::size_t(iy) * nx_ + ix;
+      SurfaceCell& c = cells_[ci];
       if (follow) ncand_[ci] = 0;
       int occ_above = nz;  // lowest occupied voxel index seen above the current one
-      double best_d = 1e300, best_any_d = 1e300;
-      int best = -1, best_any = -1, cone = -1, cone_any = -1;
-      double best_clear = 0.0, best_any_clear = 0.0, cone_clear = 0.0, cone_any_clear = 0.0;
+      NearestSurface band{P.vehicle_height};
+      int cone = -1, cone_any = -1;
+      double cone_clear = 0.0, cone_any_clear = 0.0;
       for (int k = nz - 1; k >= 0; --k) {
         if (col[k] == kFree) continue;
         if (k + 1 < nz && col[k + 1] == kFree) {
@@ -216,9 +235,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
           const double clear = double(occ_above - (k + 1)) * cell_;
           if (follow && ncand_[ci] < kMaxCandidates) cand_[ci * kMaxCandidates + ncand_[ci]++] = {k, float(clear)};
           if (top >= zlo && top <= zhi) {
-            const double d = std::abs(top - ref_z);
-            if (clear >= P.vehicle_height && d < best_d) best_d = d, best = k, best_clear = clear;
-            if (d < best_any_d) best_any_d = d, best_any = k, best_any_clear = clear;
+            band.offer(k, std::abs(top - ref_z), clear);
           } else if (top > zhi && top <= cone_hi) {  // downward scan: the last one is the lowest
             if (clear >= P.vehicle_height) cone = k, cone_clear = clear;
             cone_any = k, cone_any_clear = clear;
@@ -226,7 +243,8 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
         }
         if (col[k] == kOcc) occ_above = k;
       }
-      if (best < 0) best = best_any, best_clear = best_any_clear;
+      double best_clear = 0.0;
+      int best = band.pick(best_clear);
       if (best < 0) {
         for (long k = std::max(kob0, 0L); k <= std::min(kob1, long(nz - 1)); ++k)
           if (col[k] == kOcc) {
@@ -405,18 +423,15 @@ void LocalView::followGround(long kz0, int nz, double ref_z) {
         if ((dx == 0 && dy == 0) || x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
         const std::size_t n = std::size_t(y) * nx_ + x;
         if (flood_[n] || cells_[n].obstacle) continue;
-        int best = -1, best_any = -1;
-        double best_d = 1e300, best_any_d = 1e300;
-        float best_clear = 0.0f, best_any_clear = 0.0f;
+        NearestSurface near{P.vehicle_height};
         for (int j = 0; j < ncand_[n]; ++j) {
           const Candidate& c = cand_[n * kMaxCandidates + std::size_t(j)];
           const double top = double(kz0 + c.k + 1) * cell_;
           const double d = std::abs(top - z);
-          if (top < lo || top > hi || d > step) continue;
-          if (c.clear >= P.vehicle_height && d < best_d) best_d = d, best = c.k, best_clear = c.clear;
-          if (d < best_any_d) best_any_d = d, best_any = c.k, best_any_clear = c.clear;
+          if (top >= lo && top <= hi && d <= step) near.offer(c.k, d, c.clear);
         }
-        if (best < 0) best = best_any, best_clear = best_any_clear;
+        double best_clear = 0.0;
+        const int best = near.pick(best_clear);
         if (best < 0) continue;  // maybe from another neighbour
         SurfaceCell& c = cells_[n];
         const float top = float(double(kz0 + best + 1) * cell_);
@@ -424,7 +439,7 @@ void LocalView::followGround(long kz0, int nz, double ref_z) {
           ++stats_.followed;
           c.known = true;
           c.z = top;
-          c.clearance = best_clear;
+          c.clearance = float(best_clear);
           c.inferred = column_[n * std::size_t(nz) + std::size_t(best)] != kOcc;
           c.from_hits = false;
         }
@@ -438,38 +453,30 @@ void LocalView::followGround(long kz0, int nz, double ref_z) {
 // ones: the voxel index of the chosen surface (-1: none), its clearance in clear.
 int LocalView::hitSurface(const octomap::OcTree& hits, int ix, int iy, long kz0, int nz, const std::uint8_t* col,
                           double zlo, double zhi, double ref_z, double& clear_out) const {
-  const long off = 32768;  // octomap's tree_max_val, as fillColumns
-  const TerrainParams& P = params_;
   bool any_free = false;
   for (int k = 0; k < nz && !any_free; ++k) any_free = col[k] == kFree;
   if (!any_free) return -1;
   const auto solid = [&](int k) {
     if (col[k] == kOcc) return true;
     if (col[k] != kFree) return false;
-    const octomap::OcTreeKey key(octomap::key_type(kx0_ + ix + off), octomap::key_type(ky0_ + iy + off),
-                                 octomap::key_type(kz0 + k + off));
+    const octomap::OcTreeKey key(octomap::key_type(kx0_ + ix + kKeyOffset), octomap::key_type(ky0_ + iy + kKeyOffset),
+                                 octomap::key_type(kz0 + k + kKeyOffset));
     return hits.search(key) != nullptr;
   };
-  int occ_above = nz, best = -1, best_any = -1;
-  double best_d = 1e300, best_any_d = 1e300, best_clear = 0.0, best_any_clear = 0.0;
+  int occ_above = nz;
+  NearestSurface band{params_.vehicle_height};
   bool above_solid = false;  // solid(k + 1)
   for (int k = nz - 1; k >= 0; --k) {
     const bool s = solid(k);
     if (s && k + 1 < nz && col[k + 1] == kFree && !above_solid) {
       const double top = double(kz0 + k + 1) * cell_;
       const double clear = double(occ_above - (k + 1)) * cell_;
-      if (top >= zlo && top <= zhi) {
-        const double d = std::abs(top - ref_z);
-        if (clear >= P.vehicle_height && d < best_d) best_d = d, best = k, best_clear = clear;
-        if (d < best_any_d) best_any_d = d, best_any = k, best_any_clear = clear;
-      }
+      if (top >= zlo && top <= zhi) band.offer(k, std::abs(top - ref_z), clear);
     }
     if (s) occ_above = k;
     above_solid = s;
   }
-  if (best < 0) best = best_any, best_clear = best_any_clear;
-  clear_out = best_clear;
-  return best;
+  return band.pick(clear_out);
 }
 
 std::optional<double> LocalView::surfaceHeight(double x, double y) const {

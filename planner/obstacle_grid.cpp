@@ -10,13 +10,13 @@ ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds)
   if (!(p_.cell > 0.0)) throw std::invalid_argument("obstacle grid: cell must be > 0");
   if (p_.walls != "cell" && p_.walls != "points")
     throw std::invalid_argument("obstacle grid: walls must be cell or points");
+  if (p_.levels < 0.0) throw std::invalid_argument("obstacle grid: levels must be >= 0");
   points_ = p_.walls == "points";
   origin_ = bounds.min;
   nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / p_.cell)));
   ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / p_.cell)));
   cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), Cell{});
   if (points_) rises_.assign(cells_.size(), Rise{});
-  if (p_.levels < 0.0) throw std::invalid_argument("obstacle grid: levels must be >= 0");
   if (p_.levels > 0.0) levels_.assign(cells_.size(), 0.0f);
 }
 

@@ -60,43 +60,35 @@ endforeach()
 smoke_run(corridor ada-window)
 smoke_run(corridor ada-sampling)
 
-# The office with config/options/narrow-doors.yaml, seed 5. The floor lies between what
-# 120 s reach without entering a room (583-630 m^3 at the defaults, seeds 1-5, either
-# detector) and what these runs reach (3 and 4 rooms entered): it fails when none is.
-foreach(detector ada dsvp)
-  set(name smoke.office-narrow-doors.${detector})
+# A smoke run with an option file, config/options/<option>.yaml; further arguments go to
+# smoke_run.cmake (-DALLOW_STUCK=ON, -DREACH_LEVEL=N).
+function(smoke_option_run option world detector seed duration min_volume)
+  set(name smoke.${world}-${option}.${detector})
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND}
       -DEXPLORE=$<TARGET_FILE:explore_cli>
-      -DWORLD=office -DDETECTOR=${detector} -DSEED=5 -DDURATION=${SMOKE_DURATION}
-      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/office-narrow-doors_${detector}
-      -DMIN_VOLUME=700  # measured: ada 794.6, dsvp 771.5 m^3 (3 rooms each)
-      -DALLOW_STUCK=ON
-      -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/narrow-doors.yaml
+      -DWORLD=${world} -DDETECTOR=${detector} -DSEED=${seed} -DDURATION=${duration}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/${world}-${option}_${detector}
+      -DMIN_VOLUME=${min_volume} ${ARGN}
+      -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/${option}.yaml
       -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS smoke)
+endfunction()
+
+# The office with config/options/narrow-doors.yaml, seed 5. The floor lies between what
+# 120 s reach without entering a room (583-630 m^3 at the defaults, seeds 1-5, either
+# detector) and what these runs reach (3 and 4 rooms entered): it fails when none is.
+# Measured: ada 794.6, dsvp 771.5 m^3 (3 rooms each).
+foreach(detector ada dsvp)
+  smoke_option_run(narrow-doors office ${detector} 5 ${SMOKE_DURATION} 700 -DALLOW_STUCK=ON)
 endforeach()
 
 # The decks with config/options/multi-level.yaml, 300 s: the vehicle must reach deck 1
 # (Ada seed 3 at 231.0 s, DSVP seed 2 at 193.8 s when measured). The floor lies between
 # what 300 s explore without leaving deck 0 (2967.5 / 2988.9 m^3 at the defaults, seed 1)
 # and these runs (4446.4 / 4562.3 m^3).
-foreach(pair ada:3 dsvp:2)
-  string(REPLACE ":" ";" pair ${pair})
-  list(GET pair 0 detector)
-  list(GET pair 1 seed)
-  set(name smoke.decks-multi-level.${detector})
-  add_test(NAME ${name}
-    COMMAND ${CMAKE_COMMAND}
-      -DEXPLORE=$<TARGET_FILE:explore_cli>
-      -DWORLD=decks -DDETECTOR=${detector} -DSEED=${seed} -DDURATION=300
-      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/decks-multi-level_${detector}
-      -DMIN_VOLUME=3500
-      -DREACH_LEVEL=1
-      -DCONFIG=${PROJECT_SOURCE_DIR}/config/options/multi-level.yaml
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_run.cmake)
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS smoke)
-endforeach()
+smoke_option_run(multi-level decks ada 3 300 3500 -DREACH_LEVEL=1)
+smoke_option_run(multi-level decks dsvp 2 300 3500 -DREACH_LEVEL=1)
 
 add_test(NAME smoke.cli
   COMMAND ${CMAKE_COMMAND}
