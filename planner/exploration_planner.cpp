@@ -40,6 +40,7 @@ struct ExplorationPlanner::Impl {
   double last_lift = -kInf;
   std::vector<std::pair<int, int>> removed;  // edges the view found blocked (restored as a last resort)
   std::set<std::pair<int, int>> driven;      // edges the robot drove along: never removed
+  std::set<int> door_nodes;                  // the ends of door runs (planner.door_runs): never shortcut
   int last_visited = -1;                     // roadmap node the robot last passed
   // Wedge recovery: commanded but not moving for wedge_time -> reverse a little.
   Eigen::Vector3d wedge_pos = Eigen::Vector3d::Constant(kInf);
@@ -208,15 +209,18 @@ struct ExplorationPlanner::Impl {
 
   // Greedy shortcutting inside the checkable area: from each point, jump to the
   // farthest of the next shortcut_max_skip points that a straight edge reaches.
-  std::vector<Eigen::Vector3d> shortcut(const std::vector<Eigen::Vector3d>& pts, const EdgeCheck& check,
-                                        const Rect& area) {
+  // Points flagged in `keep` (a door run's) are never jumped over.
+  std::vector<Eigen::Vector3d> shortcut(const std::vector<Eigen::Vector3d>& pts, const std::vector<char>& keep,
+                                        const EdgeCheck& check, const Rect& area) {
     if (pts.size() < 3 || pp.shortcut_max_skip < 2) return pts;
     std::vector<Eigen::Vector3d> out{pts.front()};
     size_t i = 0;
     while (i + 1 < pts.size()) {
       size_t next = i + 1;
       if (inRect(area, pts[i])) {
-        const size_t far = std::min(pts.size() - 1, i + static_cast<size_t>(pp.shortcut_max_skip));
+        size_t far = std::min(pts.size() - 1, i + static_cast<size_t>(pp.shortcut_max_skip));
+        for (size_t m = i + 1; m < far; ++m)
+          if (keep[m]) far = m;
         for (size_t j = far; j >= i + 2; --j) {
           if (!inRect(area, pts[j])) continue;
           ++stats.edge_checks;
@@ -245,6 +249,7 @@ struct ExplorationPlanner::Impl {
       if (!s.found()) return s;
       bool blocked = false;
       double along = 0.0;
+      size_t run_end = 0;
       for (size_t k = 0; k + 1 < s.nodes.size() && along < pp.revalidate_distance; ++k) {
         const Eigen::Vector3d& a = graph.position(s.nodes[k]);
         const Eigen::Vector3d& b = graph.position(s.nodes[k + 1]);
@@ -262,6 +267,8 @@ struct ExplorationPlanner::Impl {
           removed.emplace_back(s.nodes[k], s.nodes[k + 1]);
           ++stats.edges_removed;
           blocked = true;
+          // One run per door: the edges up to where a run just added ends are not tried.
+          if (pp.door_runs && centring.active() && k >= run_end) run_end = addDoorRun(s.nodes, k, check);
         }
       }
       // Where the path turns by more than the follower's turn_in_place_deg the robot
@@ -288,6 +295,49 @@ struct ExplorationPlanner::Impl {
       if (!blocked) return s;
     }
     return astar(graph, st, goal);
+  }
+
+  // planner.door_runs: the refused edge nodes[k]-nodes[k+1] passes a door; the straight
+  // run through it along its axis joins the path's nodes before and past it (two new
+  // roadmap nodes), if its edges pass the check. Returns the index in `nodes` where the
+  // run ends (0: none added).
+  std::size_t addDoorRun(const std::vector<int>& nodes, std::size_t k, const EdgeCheck& check) {
+    std::vector<Eigen::Vector3d> pts;
+    pts.reserve(nodes.size());
+    for (int n : nodes) pts.push_back(graph.position(n));
+    const auto run = centring.doorRun(pts, k, check, stats.edge_checks);
+    if (!run) return 0;
+    // A run already through this door (its ends within 0.1 m of these, either way round)
+    // is joined instead of a second one, if the edges to it pass.
+    std::vector<int> ids;
+    for (const Eigen::Vector3d& v : run->via) {
+      int id = -1;
+      for (int n : graph.within(v, 0.1))
+        if (door_nodes.count(n)) id = n;
+      ids.push_back(id);
+    }
+    const int from = nodes[run->from], to = nodes[run->to];
+    if (ids.front() >= 0 && ids.back() >= 0 && graph.hasEdge(ids.front(), ids.back())) {
+      stats.edge_checks += 2;
+      if (check(graph.position(from), graph.position(ids.front())) &&
+          check(graph.position(ids.back()), graph.position(to))) {
+        graph.addEdge(from, ids.front());
+        graph.addEdge(ids.back(), to);
+        ++stats.door_runs;
+        return run->to;
+      }
+    }
+    int prev = from;
+    for (const Eigen::Vector3d& v : run->via) {
+      const int id = graph.addNode(v);
+      door_nodes.insert(id);
+      graph.addEdge(prev, id);
+      prev = id;
+    }
+    graph.addEdge(prev, to);
+    growMemory();
+    ++stats.door_runs;
+    return run->to;
   }
 
   // A remembered frontier node is still one the robot can stand on: the turning circle
@@ -501,6 +551,7 @@ struct ExplorationPlanner::Impl {
           planned_out = true;
         } else {
           std::vector<Eigen::Vector3d> pts{rp};
+          std::vector<char> keep{0};
           // Nodes the robot already stands at (within merge_radius) are not driven to,
           // nor anything before the last of them: replanned every cycle, such a node is
           // often just behind the robot, or the path leaves it and comes back to it, and
@@ -509,8 +560,11 @@ struct ExplorationPlanner::Impl {
           size_t from = 0;
           for (size_t k = 0; k + 1 < s.nodes.size(); ++k)
             if ((graph.position(s.nodes[k]) - rp).head<2>().norm() <= pp.merge_radius) from = k + 1;
-          for (size_t k = from; k < s.nodes.size(); ++k) pts.push_back(graph.position(s.nodes[k]));
-          path = shortcut(pts, check, area);
+          for (size_t k = from; k < s.nodes.size(); ++k) {
+            pts.push_back(graph.position(s.nodes[k]));
+            keep.push_back(static_cast<char>(door_nodes.count(s.nodes[k])));
+          }
+          path = shortcut(pts, keep, check, area);
           if (centring.active()) centring.centrePath(path, check, area, robot.yaw, stats.edge_checks);
           follower.setPath(path);
           stats.path_length = s.cost;

@@ -38,6 +38,7 @@ struct PlannerStats {
   long edges_added = 0;            // roadmap edges created by the window
   long edges_removed = 0;          // roadmap edges found blocked on the planned path
   long edges_restored = 0;         // removed edges put back when no frontier was reachable
+  long door_runs = 0;              // runs through doors added for refused edges (planner.door_runs)
   long edge_checks = 0;            // edge traversability checks made
   long frontiers_dropped = 0;      // remembered frontiers whose node the view now refuses
   long local_frontiers = 0;        // open frontiers of this window

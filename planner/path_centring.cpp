@@ -148,6 +148,95 @@ std::vector<Eigen::Vector3d> PathCentring::narrowsCentred(const Eigen::Vector3d&
   return via;
 }
 
+// A door's middle is the saddle of the clearance (largest across its axis, smallest
+// along it). From the segment's narrowest point, three rounds of: the axis, the direction
+// (2 deg steps) in which the clearance opens on both sides (at 0.3 and 0.6 m both ways:
+// along a door's axis both lead out of the wall, across it both into its frames); the
+// point across it (within `shift`, 1 cm steps) farthest from the obstacles; the middle of
+// the narrowest stretch along it (within 0.3 m). The run then goes along that axis.
+std::optional<PathCentring::DoorRun> PathCentring::doorRun(const std::vector<Eigen::Vector3d>& pts, std::size_t k,
+                                                           const EdgeCheck& check, long& checks) const {
+  if (k + 1 >= pts.size()) return std::nullopt;
+  const Eigen::Vector3d& a = pts[k];
+  const Eigen::Vector3d& b = pts[k + 1];
+  const Eigen::Vector2d d = (b - a).head<2>();
+  const double len = d.norm();
+  if (len < 1e-6) return std::nullopt;
+  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+  double tmin = 0.0, cmin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const double c = clearance_(a.head<2>() + t * d);
+    if (c < cmin) cmin = c, tmin = t;
+  }
+  if (cmin >= p_.enough) return std::nullopt;
+  const auto clear = [&](const Eigen::Vector2d& x) { return std::min(clearance_(x), p_.enough); };
+  const auto opening = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& u) {
+    double o = p_.enough;
+    for (const double r : {0.3, 0.6}) o = std::min({o, clear(c + r * u), clear(c - r * u)});
+    return o;
+  };
+  Eigen::Vector2d x = a.head<2>() + tmin * d, axis(1.0, 0.0);
+  const int steps = static_cast<int>(std::floor(p_.shift / 0.01 + 1e-9));
+  for (int iter = 0; iter < 3; ++iter) {
+    double best = -1.0;
+    for (int k2 = 0; k2 < 90; ++k2) {  // 2 deg steps
+      const double th = k2 * kPi / 90.0;
+      const Eigen::Vector2d u(std::cos(th), std::sin(th));
+      const double o = opening(x, u);
+      if (o > best + 1e-9) best = o, axis = u;
+    }
+    const Eigen::Vector2d across(-axis.y(), axis.x());
+    Eigen::Vector2d bx = x;
+    double cx = clear(x);
+    for (int s2 = 1; s2 <= steps; ++s2)
+      for (const int sgn : {1, -1}) {
+        const Eigen::Vector2d q = x + (0.01 * s2 * sgn) * across;
+        const double c = clear(q);
+        if (c > cx + 1e-9) cx = c, bx = q;
+      }
+    x = bx;
+    double lo = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<int, double>> row;
+    for (int s2 = -30; s2 <= 30; ++s2) row.emplace_back(s2, clear(x + 0.01 * s2 * axis));
+    for (const auto& r : row) lo = std::min(lo, r.second);
+    double sum = 0.0;
+    int cnt = 0;
+    for (const auto& r : row)
+      if (r.second <= lo + 0.01) sum += r.first, ++cnt;
+    x += 0.01 * (sum / cnt) * axis;
+  }
+  if (clear(x) >= p_.enough) return std::nullopt;  // a corridor, not a narrow place
+  if (axis.dot(d) < 0.0) axis = -axis;
+  Eigen::Vector3d mid = a + tmin * (b - a);
+  mid.head<2>() = x;
+  const auto along = [&](const Eigen::Vector3d& p) { return (p - mid).head<2>().dot(axis); };
+  constexpr double kRun = 0.45;  // m either side of the middle: the 0.6 m body (0.3) out of a 0.3 m wall
+  std::optional<std::size_t> from, to;
+  for (std::size_t i = k + 1; i-- > 0 && k - i < 4;)
+    if (along(pts[i]) <= -kRun) {
+      from = i;
+      break;
+    }
+  for (std::size_t j = k + 1; j < pts.size() && j - k <= 4; ++j)
+    if (along(pts[j]) >= kRun) {
+      to = j;
+      break;
+    }
+  if (!from || !to) return std::nullopt;
+  const Eigen::Vector3d& p = pts[*from];
+  const Eigen::Vector3d& q = pts[*to];
+  const Eigen::Vector3d ax3(axis.x(), axis.y(), 0.0);
+  // The longer run first (more room to straighten before the door), as far as the ends allow.
+  for (const double r : {0.6, kRun}) {
+    const double r_in = std::min(r, -along(p)), r_out = std::min(r, along(q));
+    const Eigen::Vector3d in = mid - r_in * ax3, out = mid + r_out * ax3;
+    checks += 3;
+    if (check(p, in) && check(in, out) && check(out, q)) return DoorRun{*from, *to, {in, out}};
+  }
+  return std::nullopt;
+}
+
 // The inner waypoints of the path (within `reach`) moved away from the
 // obstacles (centred()), each after its predecessor, and a waypoint added where a
 // segment passes a narrow place, in its middle (narrowsCentred()).

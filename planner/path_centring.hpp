@@ -49,6 +49,19 @@ class PathCentring {
   // with a run-up and run-out through it where there is room.
   void centrePath(std::vector<Eigen::Vector3d>& pts, const EdgeCheck& check, const Rect& area, double yaw,
                   long& checks);
+  // A straight run through the narrow place (a door) that the segment pts[k]-pts[k+1]
+  // passes (planner.door_runs): the place's middle across its axis (the direction in
+  // which the clearance opens on both sides), and the run along that axis from `from`,
+  // the last of pts[0..k] at least 0.45 m before the middle, to `to`, the first of
+  // pts[k+1..] at least 0.45 m past it, through `via` (two points 0.45-0.6 m either side
+  // of the middle), if the three edges pass the check. None when the segment passes no
+  // narrow place or no such run passes.
+  struct DoorRun {
+    std::size_t from = 0, to = 0;
+    std::vector<Eigen::Vector3d> via;
+  };
+  std::optional<DoorRun> doorRun(const std::vector<Eigen::Vector3d>& pts, std::size_t k, const EdgeCheck& check,
+                                 long& checks) const;
   // turnsInPlace() with the params' threshold.
   bool turnsInPlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) const {
     return explore::turnsInPlace(a, b, c, p_.turn_in_place_deg);

@@ -56,6 +56,14 @@ struct PlannerParams {
   // obstacles cannot turn where it stands, whatever the view's turning circle says, and
   // first drives ahead to where it can (the turn place). 0: the view's check alone.
   double turn_clearance = 0.0;     // m
+  // With centre_shift: a roadmap edge of the planned path that the view refuses where it
+  // passes a narrow place (a door) is replaced, if it can be, by a straight run through
+  // the place along its axis (two new nodes, from the last path node before it to the first
+  // past it), before the edge is removed. Why: the trees' edges cross a door at any angle;
+  // seen from afar they passed, seen closer (the door's frames) they did not, and logged in
+  // the office (Ada seed 2, 600 s) the edges out of a room went one by one until the robot
+  // stood in the room, stranded with 53 frontier nodes outside (our option, off by default).
+  bool door_runs = false;
   // Our choice: frontier nodes farther than this from the robot (x,y) are not dropped when
   // the view refuses them; they are judged when the robot comes within it. The default is
   // the mapping range (map.max_range, 15 m): farther out the view holds only what grazing
@@ -118,6 +126,7 @@ struct PlannerParams {
     v("centre_shift", centre_shift);
     v("centre_enough", centre_enough);
     v("turn_clearance", turn_clearance);
+    v("door_runs", door_runs);
     v("frontier_check_range", frontier_check_range);
     v("frontier_check", frontier_check);
     v("goal_between_windows", goal_between_windows);

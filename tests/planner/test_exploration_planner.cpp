@@ -769,6 +769,38 @@ TEST(ExplorationPlanner, CentringTurnsWhereTheCircleFitsWhenTheRobotCannotTurnWh
   EXPECT_GT((q - Eigen::Vector2d(2.0, 0.5)).normalized().dot(Eigen::Vector2d(-1, 0)), std::cos(50 * M_PI / 180));
 }
 
+TEST(ExplorationPlanner, DoorRunsReplaceARefusedDiagonalEdgeThroughADoor) {
+  // The tree crossed the door diagonally (from (4, 0) to a frontier at (5.6, -2)) when the
+  // view was lenient; the view now refuses those edges. With door_runs the path runs
+  // through the door's middle along its axis; without, the room is out of reach.
+  const CorridorWithDoor world;
+  const EdgeCheck check = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return world.check(a, b); };
+  WindowBuilder b;
+  b.frontier(b.chain(b.chain(b.add(0, 0, -1), 4, 0), 5.6, -2.0), 10.0);
+  for (const bool runs : {false, true}) {
+    PlannerParams pp;
+    pp.centre_shift = 0.4;
+    pp.door_runs = runs;
+    ExplorationPlanner p(pp, FollowerParams{});
+    p.setClearance([&world](const Eigen::Vector2d& q) { return world.clearance(q); });
+    p.update(b.w, kFree, everywhere(), kH, at(0, 0), 0.0);
+    ASSERT_TRUE(p.hasGoal());
+    p.update(WindowResult{}, check, everywhere(), kH, at(0, 0), 0.5);
+    EXPECT_EQ(p.hasGoal(), runs);
+    if (!runs) continue;
+    EXPECT_GE(p.stats().door_runs, 1);
+    const std::vector<Eigen::Vector3d>& path = p.path();
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) EXPECT_TRUE(world.check(path[k], path[k + 1])) << k;
+    bool before = false, after = false;  // the run's two ends, on the door's axis (x = 5)
+    for (const Eigen::Vector3d& q : path) {
+      before |= std::abs(q.x() - 5.0) < 0.02 && q.y() > -0.9 && q.y() < -0.3;
+      after |= std::abs(q.x() - 5.0) < 0.02 && q.y() < -1.1 && q.y() > -1.7;
+    }
+    EXPECT_TRUE(before);
+    EXPECT_TRUE(after);
+  }
+}
+
 TEST(ExplorationPlanner, RemovesBlockedEdgesAndReplans) {
   // Two routes east to a frontier at (6,0): straight along y = 0, or a detour via y = 3.
   WindowBuilder b;
