@@ -589,6 +589,13 @@ bool LocalView::bodyValid(const Eigen::Vector2d& q, const Eigen::Vector2d& u) co
         deferred = true;
         continue;
       }
+      // terrain.fine_steps: a cell refused for its height (or for a step to a neighbour)
+      // with fine obstacles in it or beside it.
+      if (params_.fine_steps && c.known && !c.traversable && !c.obstacle && fine_walls_ && fine_ &&
+          fine_walls_(centre.array() - 1.5 * cell_, centre.array() + 1.5 * cell_)) {
+        deferred = true;
+        continue;
+      }
       if (c.obstacle || (c.known && !c.traversable)) return false;
       good += c.known;
     }

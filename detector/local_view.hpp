@@ -37,6 +37,14 @@ struct TerrainParams {
                                     // rule before). Corridor/Ada seed 6: the floor cells of a 2 m door
                                     // beside a jamb read 1.80 m refused the body there (logged);
                                     // corridor, 10 seeds: coverage Ada 0.893 -> 0.920, DSVP 0.927 -> 0.955
+  // Our option (off by default; needs obstacle_grid.walls: points): a cell refused for its
+  // height (a chair's or a desk's top, or the floor beside one: a step) where the fine
+  // obstacles hold points in it or beside it is left to them, as obstacle columns are. Why:
+  // such a cell and the ring of floor beside it made a 0.5 m chair read 1.1-1.5 m wide on
+  // the view's 0.3 m cells, and in the office's furnished rooms the edges past chairs and
+  // desks were refused one by one (logged: Ada seed 1, 600 s, stood in a room from 118 s
+  // with every edge out of it refused).
+  bool fine_steps = false;
   double search_up = 1.5;           // m above the reference level to look for a surface
   // m; 0 (default): the flat band. Above search_up, farther from the robot, the upward
   // band may follow the steepest drivable slope: where the flat band finds no surface and
@@ -86,6 +94,7 @@ struct TerrainParams {
     v("max_slope_deg", max_slope_deg);
     v("max_step", max_step);
     v("tall_neighbour_is_step", tall_neighbour_is_step);
+    v("fine_steps", fine_steps);
     v("search_up", search_up);
     v("search_up_far", search_up_far);
     v("search_down", search_down);

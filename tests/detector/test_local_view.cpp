@@ -306,6 +306,45 @@ TEST(LocalView, WithFineWallsADoorIsAsWideAsItsJambsNotItsVoxels) {
   }
 }
 
+TEST(LocalView, WithFineStepsAChairIsAsWideAsItsPointsNotItsCellsAndTheirRing) {
+  // Floor at z 0 (0.3 m voxels) and a chair, 0.5 x 0.5 x 0.45 m at x 1.85-2.35, y 0.05-0.55:
+  // its voxels (x 1.8-2.4, y 0-0.6, z 0-0.6) read a surface 0.6 m up, a step that refuses
+  // the floor cells around it as well. The fine layer has the chair's box itself.
+  OccupancyMap m(params(0.3));
+  fill(m, {-5, -5, -0.6}, {8, 5, 0}, true);
+  fill(m, {-5, -5, 0}, {8, 5, 2.4}, false);
+  fill(m, {1.8, 0.0, 0}, {2.4, 0.6, 0.6}, true);
+  const auto chair = [](double x0, double x1, double y0, double y1) {
+    return x1 > 1.85 && x0 < 2.35 && y1 > 0.05 && y0 < 0.55;
+  };
+  const FineObstacles fine = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& u, double hl, double hw) {
+    const double ex = std::abs(u.x()) * hl + std::abs(u.y()) * hw, ey = std::abs(u.y()) * hl + std::abs(u.x()) * hw;
+    return chair(c.x() - ex, c.x() + ex, c.y() - ey, c.y() + ey);
+  };
+  const FineCover cover = [&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+    return chair(lo.x(), hi.x(), lo.y(), hi.y());
+  };
+  // Past the chair with the body (0.375 m half width with the margin) 7.5 cm off its face.
+  const Eigen::Vector3d from(0.0, 1.0, 0.75), to(4.0, 1.0, 0.75);
+  for (const bool on : {false, true}) {
+    TerrainParams tp;
+    tp.fine_steps = on;
+    LocalView v(tp);
+    v.build(m, rect(-4, -4, 7, 4), 0.0);
+    ASSERT_FALSE(v.cell(2.05, 0.75)->traversable);  // the floor beside the chair: a step
+    ASSERT_FALSE(v.cell(2.05, 0.75)->obstacle);
+    v.setFineObstacles(fine);
+    v.setFineWalls(cover);
+    EXPECT_EQ(v.edgeTraversable(from, to), on) << on;
+    // Over the chair the fine layer still refuses it.
+    EXPECT_FALSE(v.edgeTraversable({0.0, 0.3, 0.75}, {4.0, 0.3, 0.75})) << on;
+    // Without a fine layer the option changes nothing.
+    LocalView bare(tp);
+    bare.build(m, rect(-4, -4, 7, 4), 0.0);
+    EXPECT_FALSE(bare.edgeTraversable(from, to)) << on;
+  }
+}
+
 class RampTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(RampTest, FifteenDegreeRampSlopeWithinTwoDegrees) {
