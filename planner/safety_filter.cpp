@@ -15,6 +15,7 @@ constexpr double kEscapeHold = 0.5;  // s an escape motion is kept up once it st
 // not drive along it (the roll-out read the same gap, 1 ulp less) and stood until the
 // run ended stuck (corridor, Ada seed 1, 543 s).
 constexpr double kSame = 1e-9;
+constexpr double kStopTurnSpeed = 0.5;  // m/s (stop_turning)
 }  // namespace
 
 SafetyFilter::SafetyFilter(const SafetyParams& params, const SafetyBody& body)
@@ -210,6 +211,17 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
           break;
         }
       }
+      // stop_turning: a stop from speed brakes with the turn (or none) whose rollout keeps
+      // the largest gap (evaluated in full: no floor). Slower than kStopTurnSpeed the stop is
+      // short and a turn would be a motion of its own (a corner swung into a chair).
+      if (forced_stop && p_.stop_turning && std::abs(speed_) >= kStopTurnSpeed) {
+        double best_gap = -kInf;
+        for (const double w : {0.0, desired.yaw_rate, -desired.yaw_rate, last_yaw_rate_}) {
+          const VelocityCommand brake{0.0, w};
+          const double g = rollout(p, robot.yaw, brake, -kInf);
+          if (g > best_gap + kSame) best_gap = g, out = brake;
+        }
+      }
       // Held at a stop for escape_s although a motion is wanted (a passage narrower than
       // the clearance, or the view changed under the robot): the motion that keeps the
       // most clearance goes for a moment, if it stays escape_min clear of everything.
@@ -246,6 +258,7 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
     }
   }
   stopped_for_ = forced_stop ? stopped_for_ + dt : 0.0;
+  last_yaw_rate_ = out.yaw_rate;
   const double dv = std::max(body_.max_accel, 1e-3) * dt;
   speed_ = std::clamp(std::clamp(out.forward, -body_.max_speed, body_.max_speed), speed_ - dv, speed_ + dv);
   return out;

@@ -53,6 +53,14 @@ struct SafetyParams {
   // up to 0.15 m farther from walls than the paths it was given: corridor, 10 seeds x
   // 1800 s, vetoes per run Ada 29957 -> 8187, DSVP 32543 -> 6390 with 0 (README).
   double view_cell_extent = 0.0;
+  // Our option (off by default): a forced stop brakes turning as the least bad of the
+  // wanted turn, the other way round, the last command's turn and none (the rollout with
+  // the largest gap), not always straight. Why: every command is rolled out held, then
+  // braking straight, so a stop one tick later leaves out the turn the accepted rollout
+  // had made. Logged (office, DSVP seed 5, 600 s, with the narrow-doors file): arcing away
+  // from a door frame at 1.6 m/s, the robot was stopped straight 0.5 m before the frame
+  // and slid into it (a collision).
+  bool stop_turning = false;
 
   template <class V>
   void visit(V& v) {
@@ -66,6 +74,7 @@ struct SafetyParams {
     v("escape_min", escape_min);
     v("creep_speed", creep_speed);
     v("view_cell_extent", view_cell_extent);
+    v("stop_turning", stop_turning);
   }
 };
 
@@ -128,6 +137,7 @@ class SafetyFilter {
 
   double speed_ = 0.0;                  // modelled forward speed (m/s)
   double stopped_for_ = 0.0;            // s at a forced stop with a motion wanted
+  double last_yaw_rate_ = 0.0;          // rad/s of the last command let through (stop_turning)
   double escape_left_ = 0.0;            // s of an escape motion still to go
   std::vector<Eigen::Vector3d> cells_;  // obstacle cells near the robot: x, y, half size (scratch)
   std::vector<Eigen::Vector4d> boxes_;  // obstacles as boxes ("points" walls): x, y, half sizes (scratch)

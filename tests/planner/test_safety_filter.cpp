@@ -454,5 +454,25 @@ TEST(SafetyFilter, SideClearanceDrivesThroughAnEightyCentimetreDoorOffItsMiddle)
   EXPECT_LT(side2.filter(view, &g, at(0.7, 0.6, M_PI / 2), {1.0, 0.0}, 0.005).forward, 1.0);
 }
 
+// stop_turning: at 2 m/s a pole appears 0.6 m ahead of the body's front, 0.1 m left of its
+// middle; no offered motion keeps the clearance, so the layer stops. By default it brakes
+// straight; with the option it brakes turning right, the turn whose rollout keeps the
+// largest gap.
+TEST(SafetyFilter, StopTurningBrakesWithTheTurnThatKeepsTheLargestGap) {
+  for (const bool on : {false, true}) {
+    const LocalView view;
+    ObstacleGrid grid(grid01(), bounds());
+    pole(grid, 5.0, 5.0);  // far away: the layer has something to check
+    SafetyParams sp;
+    sp.stop_turning = on;
+    SafetyFilter f(sp);
+    for (int i = 0; i < 400; ++i) f.filter(view, &grid, at(0, 0, 0), {2.0, 0.0}, 0.005);  // up to speed
+    pole(grid, 0.9, 0.1);
+    const VelocityCommand out = f.filter(view, &grid, at(0, 0, 0), {2.0, 1.57}, 0.005);
+    EXPECT_EQ(out.forward, 0.0) << on;
+    EXPECT_EQ(out.yaw_rate, on ? -1.57 : 0.0) << on;
+  }
+}
+
 }  // namespace
 }  // namespace explore
