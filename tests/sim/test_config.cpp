@@ -152,12 +152,20 @@ TEST(Config, OptionFilesLoad) {
   applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
   EXPECT_EQ(n.obstacle_grid.walls, "points");
   EXPECT_EQ(n.obstacle_grid.levels, 0.0);
+  EXPECT_TRUE(n.terrain.fine_steps);
+  EXPECT_TRUE(n.planner.door_runs);
+  EXPECT_FALSE(Config{}.terrain.fine_steps);
+  EXPECT_FALSE(Config{}.planner.door_runs);
   std::string e = errorOf("obstacle_grid:\n  levels: -1\n");
   EXPECT_NE(e.find("obstacle_grid.levels"), std::string::npos) << e;
   e = errorOf("terrain:\n  follow_ground: -4\n");
   EXPECT_NE(e.find("terrain.follow_ground"), std::string::npos) << e;
   e = errorOf("terrain:\n  hit_surfaces: maybe\n");
   EXPECT_NE(e.find("terrain.hit_surfaces"), std::string::npos) << e;
+  e = errorOf("planner:\n  door_runs: 2\n");
+  EXPECT_NE(e.find("planner.door_runs"), std::string::npos) << e;
+  e = errorOf("terrain:\n  fine_steps: yes please\n");
+  EXPECT_NE(e.find("terrain.fine_steps"), std::string::npos) << e;
 }
 
 TEST(Config, EmbreeIsaChecked) {
