@@ -57,9 +57,9 @@ struct PlannerParams {
   // first drives ahead to where it can (the turn place). 0: the view's check alone.
   double turn_clearance = 0.0;     // m
   // With centre_shift: a roadmap edge of the planned path that the view refuses where it
-  // passes a narrow place (a door) is replaced, if it can be, by a straight run through
-  // the place along its axis (two new nodes, from the last path node before it to the first
-  // past it), before the edge is removed. Why: the trees' edges cross a door at any angle;
+  // passes a narrow place (a door) goes as before and, if it can be, is replaced by a
+  // straight run through the place along its axis (two new nodes, from the last path node
+  // before it to the first past it; an existing run through it is joined instead). Why: the trees' edges cross a door at any angle;
   // seen from afar they passed, seen closer (the door's frames) they did not, and logged in
   // the office (Ada seed 2, 600 s) the edges out of a room went one by one until the robot
   // stood in the room, stranded with 53 frontier nodes outside (our option, off by default).
