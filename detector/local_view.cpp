@@ -585,16 +585,15 @@ bool LocalView::bodyValid(const Eigen::Vector2d& q, const Eigen::Vector2d& u) co
       const Eigen::Vector2d d = centre - q;
       if (!(std::abs(d.dot(u)) < hl && std::abs(d.dot(v)) < hw)) continue;
       const SurfaceCell& c = cells_[std::size_t(iy) * nx_ + ix];
-      if (c.obstacle && fine_walls_ && fine_ && fine_walls_(centre.array() - 0.5 * cell_, centre.array() + 0.5 * cell_)) {
-        deferred = true;
-        continue;
-      }
-      // terrain.fine_steps: a cell refused for its height (or for a step to a neighbour)
-      // with fine obstacles in it or beside it.
-      if (params_.fine_steps && c.known && !c.traversable && !c.obstacle && fine_walls_ && fine_ &&
-          fine_walls_(centre.array() - 1.5 * cell_, centre.array() + 1.5 * cell_)) {
-        deferred = true;
-        continue;
+      // An obstacle column with fine obstacles in it, or (terrain.fine_steps) a cell refused
+      // for its height or a step to a neighbour with fine obstacles in it or beside it.
+      const bool stepped = params_.fine_steps && c.known && !c.traversable && !c.obstacle;
+      if ((c.obstacle || stepped) && fine_walls_ && fine_) {
+        const double reach = (c.obstacle ? 0.5 : 1.5) * cell_;
+        if (fine_walls_(centre.array() - reach, centre.array() + reach)) {
+          deferred = true;
+          continue;
+        }
       }
       if (c.obstacle || (c.known && !c.traversable)) return false;
       good += c.known;

@@ -1,6 +1,7 @@
 #include "planner/path_centring.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -100,6 +101,29 @@ std::optional<Eigen::Vector3d> PathCentring::turnPlace(const Eigen::Vector3d& p,
   return std::nullopt;
 }
 
+std::pair<double, double> PathCentring::narrowest(const Eigen::Vector2d& a, const Eigen::Vector2d& d, int n) const {
+  double tmin = 0.0, cmin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const double c = clearance_(a + t * d);
+    if (c < cmin) cmin = c, tmin = t;
+  }
+  return {tmin, cmin};
+}
+
+std::optional<Eigen::Vector2d> PathCentring::farthestAcross(const Eigen::Vector2d& x, const Eigen::Vector2d& across,
+                                                            double beat, double eps) const {
+  const int steps = static_cast<int>(std::floor(p_.shift / 0.01 + 1e-9));
+  std::optional<Eigen::Vector2d> out;
+  for (int k = 1; k <= steps; ++k)
+    for (const int sgn : {1, -1}) {
+      const Eigen::Vector2d q = x + (0.01 * k * sgn) * across;
+      const double c = std::min(clearance_(q), p_.enough);
+      if (c > beat + eps) beat = c, out = q;
+    }
+  return out;
+}
+
 // Where a segment a-b passes closest to the obstacles (a door), the waypoints to add:
 // that point moved across the segment to where it is farthest from them (a door's
 // middle), as a straight run through it where there is room, if the edges pass the
@@ -109,41 +133,28 @@ std::vector<Eigen::Vector3d> PathCentring::narrowsCentred(const Eigen::Vector3d&
   const Eigen::Vector2d d = (b - a).head<2>();
   const double len = d.norm();
   if (len < 0.7) return {};
-  const int n = static_cast<int>(std::ceil(len / 0.1));
-  double tmin = 0.0, cmin = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= n; ++i) {
-    const double t = double(i) / n;
-    const double c = clearance_(a.head<2>() + t * d);
-    if (c < cmin) cmin = c, tmin = t;
-  }
+  const auto [tmin, cmin] = narrowest(a.head<2>(), d, static_cast<int>(std::ceil(len / 0.1)));
   if (cmin >= p_.enough || tmin * len < 0.3 || (1.0 - tmin) * len < 0.3) return {};
   const Eigen::Vector3d m = a + tmin * (b - a);
   const Eigen::Vector2d normal(-d.y() / len, d.x() / len);
-  // Offsets across the segment, nearest first.
-  const int steps = static_cast<int>(std::floor(p_.shift / 0.01 + 1e-9));
-  double best = cmin + 0.01;
-  std::optional<Eigen::Vector3d> out;
-  for (int k = 1; k <= steps; ++k)
-    for (const int sgn : {1, -1}) {
-      Eigen::Vector3d q = m;
-      q.head<2>() += (0.01 * k * sgn) * normal;
-      const double c = std::min(clearance_(q.head<2>()), p_.enough);
-      if (c > best) best = c, out = q;
-    }
-  if (!out) return {};
+  // Offsets across the segment: better by 1 cm.
+  const auto across = farthestAcross(m.head<2>(), normal, cmin + 0.01, 0.0);
+  if (!across) return {};
+  Eigen::Vector3d out = m;
+  out.head<2>() = *across;
   // Driven straight through: a run-up and a run-out across the narrow place, each
   // 0.45 m from its middle along the segment (the follower then needs no turn in it).
   const Eigen::Vector3d step = (0.45 / len) * (b - a);
   std::vector<Eigen::Vector3d> via;
   if (tmin * len > 0.6 && (1.0 - tmin) * len > 0.6) {
     checks += 3;
-    if (check(a, *out - step) && check(*out - step, *out + step) && check(*out + step, b))
-      via = {*out - step, *out + step};
+    if (check(a, out - step) && check(out - step, out + step) && check(out + step, b))
+      via = {out - step, out + step};
   }
   if (via.empty()) {
     checks += 2;
-    if (!check(a, *out) || !check(*out, b)) return {};
-    via = {*out};
+    if (!check(a, out) || !check(out, b)) return {};
+    via = {out};
   }
   return via;
 }
@@ -162,13 +173,7 @@ std::optional<PathCentring::DoorRun> PathCentring::doorRun(const std::vector<Eig
   const Eigen::Vector2d d = (b - a).head<2>();
   const double len = d.norm();
   if (len < 1e-6) return std::nullopt;
-  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
-  double tmin = 0.0, cmin = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= n; ++i) {
-    const double t = double(i) / n;
-    const double c = clearance_(a.head<2>() + t * d);
-    if (c < cmin) cmin = c, tmin = t;
-  }
+  const auto [tmin, cmin] = narrowest(a.head<2>(), d, std::max(1, static_cast<int>(std::ceil(len / 0.05))));
   if (cmin >= p_.enough) return std::nullopt;
   const auto clear = [&](const Eigen::Vector2d& x) { return std::min(clearance_(x), p_.enough); };
   const auto opening = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& u) {
@@ -177,7 +182,6 @@ std::optional<PathCentring::DoorRun> PathCentring::doorRun(const std::vector<Eig
     return o;
   };
   Eigen::Vector2d x = a.head<2>() + tmin * d, axis(1.0, 0.0);
-  const int steps = static_cast<int>(std::floor(p_.shift / 0.01 + 1e-9));
   for (int iter = 0; iter < 3; ++iter) {
     double best = -1.0;
     for (int k2 = 0; k2 < 90; ++k2) {  // 2 deg steps
@@ -186,24 +190,14 @@ std::optional<PathCentring::DoorRun> PathCentring::doorRun(const std::vector<Eig
       const double o = opening(x, u);
       if (o > best + 1e-9) best = o, axis = u;
     }
-    const Eigen::Vector2d across(-axis.y(), axis.x());
-    Eigen::Vector2d bx = x;
-    double cx = clear(x);
-    for (int s2 = 1; s2 <= steps; ++s2)
-      for (const int sgn : {1, -1}) {
-        const Eigen::Vector2d q = x + (0.01 * s2 * sgn) * across;
-        const double c = clear(q);
-        if (c > cx + 1e-9) cx = c, bx = q;
-      }
-    x = bx;
-    double lo = std::numeric_limits<double>::infinity();
-    std::vector<std::pair<int, double>> row;
-    for (int s2 = -30; s2 <= 30; ++s2) row.emplace_back(s2, clear(x + 0.01 * s2 * axis));
-    for (const auto& r : row) lo = std::min(lo, r.second);
+    if (const auto q = farthestAcross(x, Eigen::Vector2d(-axis.y(), axis.x()), clear(x), 1e-9)) x = *q;
+    std::array<double, 61> row;  // the clearance along the axis, -0.30 .. 0.30 m
+    for (int s2 = -30; s2 <= 30; ++s2) row[static_cast<std::size_t>(s2 + 30)] = clear(x + 0.01 * s2 * axis);
+    const double lo = *std::min_element(row.begin(), row.end());
     double sum = 0.0;
     int cnt = 0;
-    for (const auto& r : row)
-      if (r.second <= lo + 0.01) sum += r.first, ++cnt;
+    for (int s2 = -30; s2 <= 30; ++s2)
+      if (row[static_cast<std::size_t>(s2 + 30)] <= lo + 0.01) sum += s2, ++cnt;
     x += 0.01 * (sum / cnt) * axis;
   }
   if (clear(x) >= p_.enough) return std::nullopt;  // a corridor, not a narrow place

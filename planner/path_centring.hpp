@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace explore {
@@ -70,6 +71,13 @@ class PathCentring {
  private:
   std::optional<Eigen::Vector3d> turnPlace(const Eigen::Vector3d& p, double yaw, const Eigen::Vector3d& next,
                                            const EdgeCheck& check, long& checks) const;
+  // The point a + t d (t = i / n, i = 0..n) nearest the obstacles: (t, its clearance).
+  std::pair<double, double> narrowest(const Eigen::Vector2d& a, const Eigen::Vector2d& d, int n) const;
+  // Of the points x + s across (1 cm steps within `shift`, nearest first, + before -), the
+  // one farthest (clearance capped at `enough`) from the obstacles, each beating the best so
+  // far (from `beat`) by more than `eps`; none when no point beats `beat`.
+  std::optional<Eigen::Vector2d> farthestAcross(const Eigen::Vector2d& x, const Eigen::Vector2d& across, double beat,
+                                                double eps) const;
   std::vector<Eigen::Vector3d> narrowsCentred(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                               const EdgeCheck& check, long& checks) const;
 

@@ -59,10 +59,11 @@ struct PlannerParams {
   // With centre_shift: a roadmap edge of the planned path that the view refuses where it
   // passes a narrow place (a door) goes as before and, if it can be, is replaced by a
   // straight run through the place along its axis (two new nodes, from the last path node
-  // before it to the first past it; an existing run through it is joined instead). Why: the trees' edges cross a door at any angle;
-  // seen from afar they passed, seen closer (the door's frames) they did not, and logged in
-  // the office (Ada seed 2, 600 s) the edges out of a room went one by one until the robot
-  // stood in the room, stranded with 53 frontier nodes outside (our option, off by default).
+  // before it to the first past it; an existing run through it is joined instead). Why:
+  // the trees' edges cross a door at any angle; seen from afar they passed, seen closer
+  // (the door's frames) they did not, and logged in the office (Ada seed 2, 600 s) the
+  // edges out of a room went one by one until the robot stood in the room, stranded with
+  // 53 frontier nodes outside (our option, off by default).
   bool door_runs = false;
   // Our choice: frontier nodes farther than this from the robot (x,y) are not dropped when
   // the view refuses them; they are judged when the robot comes within it. The default is

@@ -55,9 +55,9 @@ struct SafetyParams {
   double view_cell_extent = 0.0;
   // Our option (off by default): a forced stop from 0.5 m/s or more brakes turning as the
   // least bad of the wanted turn, the other way round, the last command's turn and none
-  // (the rollout with the largest gap), not always straight. Why: every command is rolled out held, then
-  // braking straight, so a stop one tick later leaves out the turn the accepted rollout
-  // had made. Logged (office, DSVP seed 5, 600 s, with the narrow-doors file): arcing away
+  // (the rollout with the largest gap), not always straight. Why: every command is rolled
+  // out held, then braking straight, so a stop one tick later leaves out the turn the
+  // accepted rollout had made. Logged (office, DSVP seed 5, 600 s, with the narrow-doors file): arcing away
   // from a door frame at 1.6 m/s, the robot was stopped straight 0.5 m before the frame
   // and slid into it (a collision).
   bool stop_turning = false;
