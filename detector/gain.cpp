@@ -97,10 +97,11 @@ long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const 
   if (occupied(c)) return 0;  // every line starts in the node's voxel
   const Eigen::Vector3d cc(tree.keyToCoord(c[0]), tree.keyToCoord(c[1]), tree.keyToCoord(c[2]));
   const int rxy = static_cast<int>(std::ceil(params.radius / res)) + 1;
-  const int rz = static_cast<int>(std::ceil(params.z_band / res)) + 1;
+  const int rz_lo = static_cast<int>(std::ceil(params.z_minus / res)) + 1;
+  const int rz_hi = static_cast<int>(std::ceil(params.z_plus / res)) + 1;
   const double r2 = params.radius * params.radius;
   long count = 0;
-  for (int dz = -rz; dz <= rz; ++dz)
+  for (int dz = -rz_lo; dz <= rz_hi; ++dz)
     for (int dy = -rxy; dy <= rxy; ++dy)
       for (int dx = -rxy; dx <= rxy; ++dx) {
         octomap::OcTreeKey k(static_cast<octomap::key_type>(c[0] + dx), static_cast<octomap::key_type>(c[1] + dy),
@@ -108,7 +109,7 @@ long referenceCount(const OccupancyMap& map, const Eigen::Vector3d& node, const 
         const Eigen::Vector3d p(tree.keyToCoord(k[0]), tree.keyToCoord(k[1]), tree.keyToCoord(k[2]));
         const Eigen::Vector3d dir = p - cc;
         if (dir.squaredNorm() > r2 + kEps) continue;
-        if (std::abs(dir.z()) > params.z_band + kEps) continue;
+        if (dir.z() < -params.z_minus - kEps || dir.z() > params.z_plus + kEps) continue;
         if (!gainFovAccepts(params, dx * res, dy * res, dz * res)) continue;
         if (window && !window->contains(cc + Eigen::Vector3d(dx, dy, dz) * res)) continue;
         if (tree.search(k) != nullptr) continue;  // known: free or occupied
@@ -173,15 +174,16 @@ struct GainEvaluator::Cache {
     targets.clear();
     ray_cells.clear();
     const int rxy = static_cast<int>(std::ceil(p.radius / res)) + 1;
-    const int rz = static_cast<int>(std::ceil(p.z_band / res)) + 1;
+    const int rz_lo = static_cast<int>(std::ceil(p.z_minus / res)) + 1;
+    const int rz_hi = static_cast<int>(std::ceil(p.z_plus / res)) + 1;
     const double r2 = p.radius * p.radius;
     reach_xy = reach_z = 0;
-    for (int dz = -rz; dz <= rz; ++dz)
+    for (int dz = -rz_lo; dz <= rz_hi; ++dz)
       for (int dy = -rxy; dy <= rxy; ++dy)
         for (int dx = -rxy; dx <= rxy; ++dx) {
           const double ddx = dx * res, ddy = dy * res, ddz = dz * res;
           if (ddx * ddx + ddy * ddy + ddz * ddz > r2 + kEps) continue;
-          if (std::abs(ddz) > p.z_band + kEps) continue;
+          if (ddz < -p.z_minus - kEps || ddz > p.z_plus + kEps) continue;
           if (!gainFovAccepts(p, ddx, ddy, ddz)) continue;
           Target t;
           t.d = Eigen::Vector3i(dx, dy, dz);

@@ -4,7 +4,7 @@
 // Definition (both implementations): let c be the centre of the map voxel that
 // contains the node. Count the voxels v with
 //   |centre(v) - c| <= radius (3D distance, as DSVP's `dir.dot(dir) > rangeSq` test),
-//   |centre(v).z - c.z| <= z_band (DSVP's kRangeZMinus/kRangeZPlus band),
+//   -z_minus <= centre(v).z - c.z <= z_plus (DSVP's kRangeZMinus/kRangeZPlus band),
 //   v unknown (no octree node),
 //   v visible from c: no occupied voxel (with hits_occlude: nor one that held a hit)
 //   on the segment c -> centre(v), the
@@ -33,7 +33,12 @@ namespace explore {
 // Defaults: DSVP (HongbiaoZ/dsv_planner dsvp_launch/config/exploration_*.yaml, drrt/gain/*).
 struct GainParams {
   double radius = 5.0;            // m; unknown voxels within 5 m of the node
-  double z_band = 0.4;            // m; and within +-0.4 m of the node's height
+  double z_minus = 0.4;           // m; and at most 0.4 m below the node's height (kRangeZMinus)
+  double z_plus = 0.4;            // m; and at most 0.4 m above it (kRangeZPlus; 0.4 both in every
+                                  // DSVP config). The multi-level option file sets z_minus to the
+                                  // sensor's height, down to the ground: beyond a ramp's crest the
+                                  // air at the sensor's height is seen from the ramp below, the
+                                  // deck's floor is not, and the crest had no gain (README)
   double min_effective_gain = 10; // voxels; DSVP indoor 10, forest 5, garage 10 (config/worlds)
   // Vertical field of view (DSVP rm/kSensorVertical = 30 deg, the VLP-16's). DSVP's
   // test reads `fabs(dir[2] < horizontal * tan(fov / 2))`: the fabs is applied to the
@@ -55,7 +60,8 @@ struct GainParams {
   template <class V>
   void visit(V& v) {
     v("radius", radius);
-    v("z_band", z_band);
+    v("z_minus", z_minus);
+    v("z_plus", z_plus);
     v("min_effective_gain", min_effective_gain);
     v("fov_rule", fov_rule);
     v("vertical_fov_deg", vertical_fov_deg);

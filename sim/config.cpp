@@ -332,7 +332,8 @@ void validateConfig(const Config& c, const std::string& origin) {
   ordered("rrt.steer_min", c.rrt.steer_min, "rrt.steer_max", c.rrt.steer_max);
   positive("rrt.mapping_range", c.rrt.mapping_range);
   positive("gain.radius", c.gain.radius);
-  positive("gain.z_band", c.gain.z_band);
+  positive("gain.z_minus", c.gain.z_minus);
+  positive("gain.z_plus", c.gain.z_plus);
   nonneg("gain.min_effective_gain", c.gain.min_effective_gain);
   positive("ada.tau", c.ada.tau);
   positive("ada.attempt_cap", c.ada.attempt_cap);

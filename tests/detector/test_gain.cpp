@@ -71,7 +71,7 @@ TEST(Supercover, DiagonalTouchesBothSideVoxels) {
 GainParams params(double min_gain = 0) {
   GainParams p;
   p.radius = 2.0;
-  p.z_band = 0.4;
+  p.z_minus = p.z_plus = 0.4;
   p.min_effective_gain = min_gain;
   p.fov_rule = "off";  // the analytic counts below are of the whole cylinder
   return p;
@@ -102,6 +102,36 @@ TEST(ReferenceGain, EmptyMapCountsTheWholeCylinder) {
   GainEvaluator fast(p);
   EXPECT_EQ(fast.countVisibleUnknown(map, node), analyticTargets(0.3, 2.0, 0.4));
   EXPECT_EQ(long(fast.targetCount(0.3)), analyticTargets(0.3, 2.0, 0.4));
+}
+
+// z_minus and z_plus bound the band on either side of the node on their own (DSVP's
+// kRangeZMinus and kRangeZPlus): 0.75 m below reaches three voxel layers at 0.3 m, 0.4 m
+// above one. In voxel units: -z_minus <= dz * res <= z_plus.
+TEST(ReferenceGain, TheBandBelowAndAboveTheNodeAreSetApart) {
+  OccupancyMap map(mapParams());
+  GainParams p = params();
+  p.z_minus = 0.75;
+  p.z_plus = 0.4;
+  const Eigen::Vector3d node(0.1, 0.2, 0.75);
+  long expected = 0;
+  const int k = int(std::ceil(2.0 / 0.3)) + 1;
+  for (int dz = -k; dz <= k; ++dz)
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dx = -k; dx <= k; ++dx)
+        if ((dx * dx + dy * dy + dz * dz) * 0.09 <= 4.0 + 1e-9 && dz >= -2 && dz <= 1) ++expected;
+  EXPECT_EQ(referenceCount(map, node, p), expected);
+  EXPECT_EQ(GainEvaluator(p).countVisibleUnknown(map, node), expected);
+  // Three layers of the cylinder against the symmetric band's one on either side.
+  EXPECT_GT(expected, analyticTargets(0.3, 2.0, 0.4));
+  // An occupied floor one layer below the node's voxel hides the layer under it.
+  const auto& t = map.tree();
+  const octomap::OcTreeKey c = t.coordToKey(node.x(), node.y(), node.z());
+  for (int dy = -8; dy <= 8; ++dy)
+    for (int dx = -8; dx <= 8; ++dx)
+      map.tree().updateNode(octomap::OcTreeKey(c[0] + dx, c[1] + dy, c[2] - 1), true);
+  const long with_floor = referenceCount(map, node, p);
+  EXPECT_EQ(GainEvaluator(p).countVisibleUnknown(map, node), with_floor);
+  EXPECT_LT(with_floor, analyticTargets(0.3, 2.0, 0.4));
 }
 
 // Targets with the field-of-view test written out (tan 15 deg = 0.2679...).
@@ -243,7 +273,8 @@ TEST(GainEvaluator, EqualsReferenceOnRandomMaps) {
     randomMap(map, rng, 0.02 + 0.03 * (m % 3), 0.3 + 0.1 * m);
     GainParams p;
     p.radius = m % 2 ? 5.0 : 3.0;
-    p.z_band = 0.4;
+    p.z_plus = 0.4;
+    p.z_minus = m % 2 ? 0.75 : 0.4;  // the multi-level file's band down to the ground too
     p.min_effective_gain = 10;
     p.fov_rule = m % 3 == 0 ? "code" : (m % 3 == 1 ? "symmetric" : "off");
     GainEvaluator fast(p);
