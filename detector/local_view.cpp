@@ -269,7 +269,7 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
       }
     }
 
-  if (follow) followGround(kz0, nz, ref_z);
+  if (follow) followGround(kz0, nz, ref_z, hits);
 
   // Slope: least-squares plane over the known cells within slope_radius (sums from
   // summed-area tables, O(1) per cell); traversability.
@@ -402,11 +402,12 @@ void LocalView::build(const OccupancyMap& map, const Rect& area, double ref_z,
 // around) not yet reached takes, among its column's surfaces within follow_ground of the
 // reference level, the one nearest the cell it is reached from, if that lies within a
 // step (those with the vehicle's clearance first); breadth first, in index order.
-void LocalView::followGround(long kz0, int nz, double ref_z) {
+void LocalView::followGround(long kz0, int nz, double ref_z, const octomap::OcTree* hits) {
   const TerrainParams& P = params_;
   const double step = stepLimit();
   const double lo = ref_z - P.follow_ground, hi = ref_z + P.follow_ground;
   flood_.assign(cells_.size(), 0);
+  if (P.follow_unseen) carry_.assign(cells_.size(), 0.0f);
   queue_.clear();
   for (std::size_t i = 0; i < cells_.size(); ++i)
     if (cells_[i].known && std::abs(cells_[i].z - ref_z) <= step) {
@@ -416,7 +417,9 @@ void LocalView::followGround(long kz0, int nz, double ref_z) {
   for (std::size_t head = 0; head < queue_.size(); ++head) {
     const int i = queue_[head];
     const int ix = i % nx_, iy = i / nx_;
-    const double z = cells_[std::size_t(i)].z;
+    // A cell left unknown (follow_unseen) passes on the height of the ground it was
+    // reached from.
+    const double z = cells_[std::size_t(i)].known ? cells_[std::size_t(i)].z : carry_[std::size_t(i)];
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const int x = ix + dx, y = iy + dy;
@@ -431,17 +434,41 @@ void LocalView::followGround(long kz0, int nz, double ref_z) {
           if (top >= lo && top <= hi && d <= step) near.offer(c.k, d, c.clear);
         }
         double best_clear = 0.0;
-        const int best = near.pick(best_clear);
-        if (best < 0) continue;  // maybe from another neighbour
+        int best = near.pick(best_clear);
         SurfaceCell& c = cells_[n];
+        bool from_hits = false;
+        if (best < 0 && P.follow_unseen) {
+          // follow_unseen: a free voxel that held a hit (hit_surfaces) within a step is the
+          // ground; else, where the voxel the ground would be in is unknown, or occupied
+          // with unknown above (a slab seen from below only), the cell is left unknown and
+          // the flood goes on through it at that height, so that a surface of another
+          // level, brought by another way of the flood, does not take it.
+          const std::uint8_t* col = &column_[n * std::size_t(nz)];
+          if (hits != nullptr) {
+            best = hitSurface(*hits, x, y, kz0, nz, col, z - step, z + step, z, best_clear);
+            from_hits = best >= 0;
+          }
+          const long top = std::lround(z / cell_) - kz0;
+          if (best < 0 && top >= 1 && top <= nz &&
+              (col[top - 1] == kUnknown || (col[top - 1] == kOcc && top < nz && col[top] == kUnknown))) {
+            c = SurfaceCell{};
+            carry_[n] = float(z);
+            flood_[n] = 1;
+            queue_.push_back(int(n));
+            ++stats_.unknown_ground;
+            continue;
+          }
+        }
+        if (best < 0) continue;  // maybe from another neighbour
         const float top = float(double(kz0 + best + 1) * cell_);
-        if (!c.known || c.z != top) {
+        if (!c.known || c.z != top || c.from_hits != from_hits) {
           ++stats_.followed;
           c.known = true;
           c.z = top;
           c.clearance = float(best_clear);
-          c.inferred = column_[n * std::size_t(nz) + std::size_t(best)] != kOcc;
-          c.from_hits = false;
+          c.inferred = column_[n * std::size_t(nz) + std::size_t(best)] != kOcc && !from_hits;
+          c.from_hits = from_hits;
+          stats_.hit_surfaces += from_hits;
         }
         flood_[n] = 1;
         queue_.push_back(int(n));

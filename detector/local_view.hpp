@@ -69,6 +69,17 @@ struct TerrainParams {
   // top take the deck, not the floor under it (which had read as a 41-63 deg slope at the
   // garage ramp's crest).
   double follow_ground = 0.0;
+  // Our option, off (with follow_ground): where the follow finds no surface within a step,
+  // a free voxel that held a hit (with hit_surfaces) within a step is the ground; else, a
+  // neighbour whose voxel at that height is unknown (or occupied with unknown above: a
+  // slab seen from below) is left unknown, and the flood goes on through it at that
+  // height, so that a surface another way of the flood brings from another level does not
+  // take it (nor the cells beyond it). Why (logged: garage, DSVP seeds 2 and 3, with the
+  // multi-level file): beyond the ramp's crest deck 1's 0.3 m slab was voted free (its hits
+  // only in the hit record, which the follow did not read) and its top was not seen from
+  // the ramp, so those columns took the floor under the deck, 3.5 m lower, reached round the
+  // ramp's walls; the crest read as a cliff and the robot turned back 3-4 m before it.
+  bool follow_unseen = false;
   // Our option, off: where a column holds no surface in the band (and is no obstacle), a
   // free voxel that held a LiDAR hit (OccupancyMap::hits; the run records them when this
   // is on), with free above, is taken for one. At 0.35 m a garage deck's 0.3 m slab lies
@@ -99,6 +110,7 @@ struct TerrainParams {
     v("search_up_far", search_up_far);
     v("search_down", search_down);
     v("follow_ground", follow_ground);
+    v("follow_unseen", follow_unseen);
     v("hit_surfaces", hit_surfaces);
     v("window_margin", window_margin);
     v("slope_radius", slope_radius);
@@ -153,6 +165,7 @@ class LocalView {
     long tiles_total = 0;   // tiles of those builds' boxes
     long hit_surfaces = 0;  // cells whose surface came from the hits (hit_surfaces)
     long followed = 0;      // cells whose surface the ground's follow changed (follow_ground)
+    long unknown_ground = 0;  // cells the follow left unknown: its ground goes on unseen there (follow_unseen)
   };
   const BuildStats& buildStats() const { return stats_; }
   const Rect& area() const { return area_; }
@@ -222,8 +235,9 @@ class LocalView {
   std::vector<Candidate> cand_;
   std::vector<std::uint8_t> ncand_;
   std::vector<std::uint8_t> flood_;
+  std::vector<float> carry_;  // follow_unseen: the height a cell left unknown passes on
   std::vector<int> queue_;
-  void followGround(long kz0, int nz, double ref_z);
+  void followGround(long kz0, int nz, double ref_z, const octomap::OcTree* hits);
 
   bool index(double x, double y, int& ix, int& iy) const;
   void fillColumns(const OccupancyMap& map, long kz0, int nz);

@@ -739,6 +739,93 @@ TEST(LocalView, FollowingTheGroundGoesUpARampPastTheBandAndOntoTheDeck) {
   }
 }
 
+// A ramp (|y| < 1.2 m) up to a deck whose floor was seen only from below: its slab's
+// underside is occupied, its top and the 0.6 m of air above it unknown, the air higher up
+// free (seen from the ramp). Beside the ramp the floor goes on under the deck.
+void rampToAnUnseenDeck(OccupancyMap& m) {
+  heightField(m, -4, 8.4, -3, 3, [](double, double) { return 0.0; });
+  for (double x = 0.15; x < 8.4; x += 0.3) {
+    const double h = x * 3.0 / 8.4, top = std::ceil(h / 0.3 - 1e-9) * 0.3;
+    fill(m, {x - 0.1, -1.2, top - 0.3}, {x + 0.1, 1.2, top}, true);
+    fill(m, {x - 0.1, -1.2, top}, {x + 0.1, 1.2, top + 3.0}, false);
+  }
+  fill(m, {8.4, -3, -1}, {13, 3, 0}, true);      // the floor under the deck
+  fill(m, {8.4, -3, 0}, {13, 3, 2.4}, false);    // the air under the deck
+  fill(m, {8.4, -3, 2.4}, {13, 3, 2.7}, true);   // the slab's underside
+  fill(m, {8.4, -3, 3.6}, {13, 3, 6.0}, false);  // the air above, but not its lowest 0.6 m
+  fill(m, {10.5, -3, 2.7}, {13, 3, 3.0}, true);  // farther on, the slab's top voxel seen from below
+}
+
+// TerrainParams::follow_unseen: beyond the ramp's top the deck's columns have no surface
+// within a step of the ramp. Without the option the floor under the deck, followed round
+// the ramp's sides, takes them and the ramp's top reads as a 3 m cliff; with it they are
+// unknown (the flood goes on through them at the ramp top's height, before the floor's
+// way round arrives) and the top is traversable up to them.
+TEST(LocalView, FollowUnseenLeavesTheUnseenDeckBeyondARampsTopUnknown) {
+  OccupancyMap m(params(0.3));
+  rampToAnUnseenDeck(m);
+  for (const bool unknown : {false, true}) {
+    TerrainParams tp;
+    tp.follow_ground = 4.0;
+    tp.follow_unseen = unknown;
+    LocalView v(tp);
+    v.build(m, rect(-3, -3, 12.5, 3), 2.4, Eigen::Vector2d(6.7, 0.0));
+    const SurfaceCell* deck = v.cell(10.0, 0.0);
+    ASSERT_NE(deck, nullptr);
+    EXPECT_EQ(deck->known, !unknown);
+    if (!unknown) {
+      EXPECT_NEAR(deck->z, 0.0, 1e-6);
+    }
+    EXPECT_FALSE(v.cell(8.7, 0.0)->known && unknown);
+    EXPECT_EQ(v.cell(11.5, 0.0)->known, !unknown);  // where the slab's top voxel is occupied
+    EXPECT_EQ(v.buildStats().unknown_ground > 0, unknown);
+    const SurfaceCell* top = v.cell(8.25, 0.0);
+    ASSERT_TRUE(top->known);
+    EXPECT_NEAR(top->z, 3.0, 1e-6);
+    EXPECT_EQ(top->traversable, unknown) << unknown;
+    // Beside the ramp, before the deck, the floor stays the floor: its air at the ramp's
+    // height is seen. Under the deck, the floor beside the ramp is the deck unseen too.
+    EXPECT_NEAR(v.cell(5.0, 2.5)->z, 0.0, 1e-6);
+    EXPECT_TRUE(v.cell(5.0, 2.5)->known);
+    EXPECT_EQ(v.cell(10.0, 2.5)->known, !unknown);
+  }
+}
+
+// follow_unseen with hit_surfaces: the deck's slab was voted free but its top voxel held
+// hits. The follow takes it for the ground from the ramp's top. Without the option the band
+// took it too, but the floor under the deck, followed round the ramp's sides, took it over.
+TEST(LocalView, FollowUnseenTakesAHitSurfaceWithinAStepBeforeTheFloorBelow) {
+  MapParams mp = params(0.3);
+  mp.record_hits = true;
+  OccupancyMap m(mp);
+  Scan s;  // the deck's floor hit from above
+  s.sensor_pose.position = {11.5, 0.0, 5.0};
+  for (double x = 8.45; x < 13.0; x += 0.1)
+    for (double y = -2.9; y < 3.0; y += 0.1) {
+      ScanRay ray;
+      ray.hit = true;
+      ray.p_world = Eigen::Vector3f(float(x), float(y), 2.95f);
+      ray.range = (ray.p_world.cast<double>() - s.origin()).cast<float>().norm();
+      s.rays.push_back(ray);
+    }
+  m.insertScan(s);
+  rampToAnUnseenDeck(m);
+  fill(m, {8.4, -3, 0}, {13, 3, 3.6}, false);  // the slab voted free, the air below and above seen
+  for (const bool unseen : {false, true}) {
+    TerrainParams tp;
+    tp.follow_ground = 4.0;
+    tp.hit_surfaces = true;
+    tp.follow_unseen = unseen;
+    LocalView v(tp);
+    v.build(m, rect(-3, -3, 12.5, 3), 2.4, Eigen::Vector2d(6.7, 0.0));
+    const SurfaceCell* deck = v.cell(11.5, 0.0);
+    ASSERT_NE(deck, nullptr);
+    ASSERT_TRUE(deck->known);
+    EXPECT_NEAR(deck->z, unseen ? 3.0 : 0.0, 1e-6) << unseen;
+    EXPECT_EQ(deck->from_hits, unseen);
+  }
+}
+
 TEST(LocalView, EmptyAreaAndEmptyMap) {
   OccupancyMap m(params(0.3));
   LocalView v;
