@@ -147,6 +147,9 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_EQ(c.obstacle_grid.levels, 1.5);
   EXPECT_TRUE(c.terrain.hit_surfaces);
   EXPECT_EQ(c.terrain.follow_ground, 4.0);
+  EXPECT_TRUE(c.terrain.follow_unseen);
+  EXPECT_EQ(c.gain.z_minus, 0.75);
+  EXPECT_EQ(c.gain.z_plus, 0.4);
   EXPECT_FALSE(c.gain.hits_occlude);
   Config n;
   applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
@@ -156,16 +159,21 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_TRUE(n.planner.door_runs);
   EXPECT_FALSE(Config{}.terrain.fine_steps);
   EXPECT_FALSE(Config{}.planner.door_runs);
-  std::string e = errorOf("obstacle_grid:\n  levels: -1\n");
-  EXPECT_NE(e.find("obstacle_grid.levels"), std::string::npos) << e;
-  e = errorOf("terrain:\n  follow_ground: -4\n");
-  EXPECT_NE(e.find("terrain.follow_ground"), std::string::npos) << e;
-  e = errorOf("terrain:\n  hit_surfaces: maybe\n");
-  EXPECT_NE(e.find("terrain.hit_surfaces"), std::string::npos) << e;
-  e = errorOf("planner:\n  door_runs: 2\n");
-  EXPECT_NE(e.find("planner.door_runs"), std::string::npos) << e;
-  e = errorOf("terrain:\n  fine_steps: yes please\n");
-  EXPECT_NE(e.find("terrain.fine_steps"), std::string::npos) << e;
+  // Bad values of the files' keys name them.
+  const std::pair<const char*, const char*> bad[] = {
+      {"obstacle_grid:\n  levels: -1\n", "obstacle_grid.levels"},
+      {"terrain:\n  follow_ground: -4\n", "terrain.follow_ground"},
+      {"terrain:\n  hit_surfaces: maybe\n", "terrain.hit_surfaces"},
+      {"planner:\n  door_runs: 2\n", "planner.door_runs"},
+      {"terrain:\n  fine_steps: yes please\n", "terrain.fine_steps"},
+      {"terrain:\n  follow_unseen: maybe\n", "terrain.follow_unseen"},
+      {"gain:\n  z_minus: -0.75\n", "gain.z_minus"},
+      {"gain:\n  z_plus: 0\n", "gain.z_plus"},
+  };
+  for (const auto& [yaml, key] : bad) {
+    const std::string e = errorOf(yaml);
+    EXPECT_NE(e.find(key), std::string::npos) << key << ": " << e;
+  }
 }
 
 TEST(Config, EmbreeIsaChecked) {
