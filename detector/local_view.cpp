@@ -449,7 +449,12 @@ void LocalView::followGround(long kz0, int nz, double ref_z, const octomap::OcTr
             from_hits = best >= 0;
           }
           const long top = std::lround(z / cell_) - kz0;
-          if (best < 0 && top >= 1 && top <= nz &&
+          // Not where something solid stands at the vehicle's level above that ground (a
+          // parked car over its unseen floor keeps its roof, a step).
+          bool solid_above = false;
+          const long kv = std::min(long(nz), top + long(std::ceil(P.vehicle_height / cell_)));
+          for (long k = std::max(top, 0L); k < kv && !solid_above; ++k) solid_above = col[k] == kOcc;
+          if (best < 0 && !solid_above && top >= 1 && top <= nz &&
               (col[top - 1] == kUnknown || (col[top - 1] == kOcc && top < nz && col[top] == kUnknown))) {
             c = SurfaceCell{};
             carry_[n] = float(z);

@@ -72,9 +72,10 @@ struct TerrainParams {
   // Our option, off (with follow_ground): where the follow finds no surface within a step,
   // a free voxel that held a hit (with hit_surfaces) within a step is the ground; else, a
   // neighbour whose voxel at that height is unknown (or occupied with unknown above: a
-  // slab seen from below) is left unknown, and the flood goes on through it at that
-  // height, so that a surface another way of the flood brings from another level does not
-  // take it (nor the cells beyond it). Why (logged: garage, DSVP seeds 2 and 3, with the
+  // slab seen from below), with nothing occupied within the vehicle's height above it (a
+  // parked car over its unseen floor stays a car), is left unknown, and the flood goes on
+  // through it at that height, so that a surface another way of the flood brings from
+  // another level does not take it (nor the cells beyond it). Why (logged: garage, DSVP seeds 2 and 3, with the
   // multi-level file): beyond the ramp's crest deck 1's 0.3 m slab was voted free (its hits
   // only in the hit record, which the follow did not read) and its top was not seen from
   // the ramp, so those columns took the floor under the deck, 3.5 m lower, reached round the

@@ -826,6 +826,33 @@ TEST(LocalView, FollowUnseenTakesAHitSurfaceWithinAStepBeforeTheFloorBelow) {
   }
 }
 
+// follow_unseen leaves a parked car as it was: its floor is unseen (the LiDAR does not see
+// under it) but its body stands at the vehicle's level above that floor, so the car keeps
+// its roof (a step, untraversable) and is not taken for unseen ground.
+TEST(LocalView, FollowUnseenKeepsACarOverItsUnseenFloor) {
+  OccupancyMap m(params(0.3));
+  const auto flat = [](double, double) { return 0.0; };
+  heightField(m, -3, 2.1, -3, 3, flat);  // the floor round the car (x 2.1-3.3, y -0.9..0.9)
+  heightField(m, 3.3, 6, -3, 3, flat);
+  heightField(m, 2.1, 3.3, -3, -0.9, flat);
+  heightField(m, 2.1, 3.3, 0.9, 3, flat);
+  fill(m, {2.1, -0.9, 0.3}, {3.3, 0.9, 1.5}, true);    // the car's body, its roof at 1.5 m
+  fill(m, {2.1, -0.9, 1.5}, {3.3, 0.9, 3.0}, false);   // the air over it
+  for (const bool unseen : {false, true}) {
+    TerrainParams tp;
+    tp.follow_ground = 4.0;
+    tp.follow_unseen = unseen;
+    LocalView v(tp);
+    v.build(m, rect(-3, -3, 6, 3), 0.0, Eigen::Vector2d(0.0, 0.0));
+    const SurfaceCell* car = v.cell(2.75, 0.0);
+    ASSERT_NE(car, nullptr);
+    EXPECT_TRUE(car->known) << unseen;
+    EXPECT_NEAR(car->z, 1.5, 1e-6);
+    EXPECT_FALSE(car->traversable);
+    EXPECT_FALSE(v.edgeTraversable({0.0, 0.0, 0.75}, {5.0, 0.0, 0.75})) << unseen;
+  }
+}
+
 TEST(LocalView, EmptyAreaAndEmptyMap) {
   OccupancyMap m(params(0.3));
   LocalView v;
