@@ -75,11 +75,12 @@ struct TerrainParams {
   // slab seen from below), with nothing occupied within the vehicle's height above it (a
   // parked car over its unseen floor stays a car), is left unknown, and the flood goes on
   // through it at that height, so that a surface another way of the flood brings from
-  // another level does not take it (nor the cells beyond it). Why (logged: garage, DSVP seeds 2 and 3, with the
-  // multi-level file): beyond the ramp's crest deck 1's 0.3 m slab was voted free (its hits
-  // only in the hit record, which the follow did not read) and its top was not seen from
-  // the ramp, so those columns took the floor under the deck, 3.5 m lower, reached round the
-  // ramp's walls; the crest read as a cliff and the robot turned back 3-4 m before it.
+  // another level does not take it (nor the cells beyond it). Why (logged: garage, DSVP
+  // seeds 2 and 3, with the multi-level file): beyond the ramp's crest deck 1's 0.3 m slab
+  // was voted free (its hits only in the hit record, which the follow did not read) and its
+  // top was not seen from the ramp, so those columns took the floor under the deck, 3.5 m
+  // lower, reached round the ramp's walls; the crest read as a cliff and the robot turned
+  // back 3-4 m before it.
   bool follow_unseen = false;
   // Our option, off: where a column holds no surface in the band (and is no obstacle), a
   // free voxel that held a LiDAR hit (OccupancyMap::hits; the run records them when this
@@ -166,7 +167,7 @@ class LocalView {
     long tiles_total = 0;   // tiles of those builds' boxes
     long hit_surfaces = 0;  // cells whose surface came from the hits (hit_surfaces)
     long followed = 0;      // cells whose surface the ground's follow changed (follow_ground)
-    long unknown_ground = 0;  // cells the follow left unknown: its ground goes on unseen there (follow_unseen)
+    long unknown_ground = 0;  // cells the follow left unknown, its ground unseen (follow_unseen)
   };
   const BuildStats& buildStats() const { return stats_; }
   const Rect& area() const { return area_; }
