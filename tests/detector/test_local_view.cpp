@@ -694,13 +694,18 @@ TEST(LocalView, AFreeVoxelThatHeldHitsIsASurfaceWhereTheColumnHasNone) {
 // terrain.follow_ground: a floor (z 0, x < 0), a ramp rising 3 m over 8.4 m (19.7 deg)
 // and, beyond its top, a deck at z 3 over the floor (the air between 0 and 2.7 m free).
 // The ramp is its surface voxels (seen from above; its inside unknown, as a LiDAR leaves it).
-void floorRampDeck(OccupancyMap& m) {
-  heightField(m, -4, 0, -3, 3, [](double, double) { return 0.0; });
+// The ramp's surface voxels, x 0 .. 8.4, rising 3 m, over y0 .. y1, with 3 m of air above.
+void rampSurface(OccupancyMap& m, double y0, double y1) {
   for (double x = 0.15; x < 8.4; x += 0.3) {
     const double h = x * 3.0 / 8.4, top = std::ceil(h / 0.3 - 1e-9) * 0.3;
-    fill(m, {x - 0.1, -3, top - 0.3}, {x + 0.1, 3, top}, true);
-    fill(m, {x - 0.1, -3, top}, {x + 0.1, 3, top + 3.0}, false);
+    fill(m, {x - 0.1, y0, top - 0.3}, {x + 0.1, y1, top}, true);
+    fill(m, {x - 0.1, y0, top}, {x + 0.1, y1, top + 3.0}, false);
   }
+}
+
+void floorRampDeck(OccupancyMap& m) {
+  heightField(m, -4, 0, -3, 3, [](double, double) { return 0.0; });
+  rampSurface(m, -3, 3);
   fill(m, {8.4, -3, -1}, {13, 3, 0}, true);      // the floor under the deck
   fill(m, {8.4, -3, 0}, {13, 3, 2.7}, false);    // the air under the deck
   fill(m, {8.4, -3, 2.7}, {13, 3, 3.0}, true);   // the deck's slab
@@ -744,11 +749,7 @@ TEST(LocalView, FollowingTheGroundGoesUpARampPastTheBandAndOntoTheDeck) {
 // free (seen from the ramp). Beside the ramp the floor goes on under the deck.
 void rampToAnUnseenDeck(OccupancyMap& m) {
   heightField(m, -4, 8.4, -3, 3, [](double, double) { return 0.0; });
-  for (double x = 0.15; x < 8.4; x += 0.3) {
-    const double h = x * 3.0 / 8.4, top = std::ceil(h / 0.3 - 1e-9) * 0.3;
-    fill(m, {x - 0.1, -1.2, top - 0.3}, {x + 0.1, 1.2, top}, true);
-    fill(m, {x - 0.1, -1.2, top}, {x + 0.1, 1.2, top + 3.0}, false);
-  }
+  rampSurface(m, -1.2, 1.2);
   fill(m, {8.4, -3, -1}, {13, 3, 0}, true);      // the floor under the deck
   fill(m, {8.4, -3, 0}, {13, 3, 2.4}, false);    // the air under the deck
   fill(m, {8.4, -3, 2.4}, {13, 3, 2.7}, true);   // the slab's underside
