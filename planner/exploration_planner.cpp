@@ -46,6 +46,10 @@ struct ExplorationPlanner::Impl {
   Eigen::Vector3d wedge_pos = Eigen::Vector3d::Constant(kInf);
   double wedge_yaw = 0.0, wedge_since = 0.0, recover_until = -kInf;
   long recoveries = 0;
+  double recover_dir = -1.0;  // -1 reverse, +1 forward (recovery_flip)
+  Eigen::Vector3d recover_from = Eigen::Vector3d::Zero();  // where the last recovery began
+  bool recovering = false;
+  double recovery_moved = kInf;  // m the last finished recovery moved the robot
   int wedges = 0;  // wedges so far in the run (see PlannerParams::wedge_abandon)
   Eigen::Vector3d last_mark = Eigen::Vector3d::Constant(kInf);
   double last_restore = -kInf;
@@ -731,7 +735,8 @@ struct ExplorationPlanner::Impl {
     VelocityCommand c = steer(robot, rp, time_s);
     // A vehicle pressed against a wall can neither drive nor turn on the spot
     // (its corners stick out of the footprint): back off, then carry on.
-    if (time_s < recover_until) return {-pp.recovery_speed, 0.0};
+    if (time_s < recover_until) return {recover_dir * pp.recovery_speed, 0.0};
+    if (recovering) recovering = false, recovery_moved = (rp - recover_from).head<2>().norm();
     const bool moving_cmd = std::abs(c.forward) > 1e-3 || std::abs(c.yaw_rate) > 1e-3;
     const bool moved = (rp - wedge_pos).head<2>().norm() > 0.05 || std::abs(wrapAngle(robot.yaw - wedge_yaw)) > 0.05;
     if (!moving_cmd || moved) {
@@ -742,8 +747,12 @@ struct ExplorationPlanner::Impl {
       recover_until = time_s + pp.recovery_time;
       ++recoveries;
       wedge_since = recover_until;
+      // The last one got less than a quarter of its way (held or only let creep): the other way.
+      if (pp.recovery_flip && recovery_moved < 0.25 * pp.recovery_speed * pp.recovery_time) recover_dir = -recover_dir;
+      recover_from = rp;
+      recovering = true;
       onWedged(robot, rp, time_s);
-      return {-pp.recovery_speed, 0.0};
+      return {recover_dir * pp.recovery_speed, 0.0};
     }
     return c;
   }

@@ -28,6 +28,14 @@ struct PlannerParams {
   double wedge_time = 2.0;         // s commanded without moving (pressed against a wall) before backing off
   double recovery_time = 1.5;      // s of reversing to get free
   double recovery_speed = 0.3;     // m/s while reversing
+  // Our option (off): a recovery that moved the robot less than a quarter of its way
+  // (recovery_speed x recovery_time; the safety layer held it, or let it only creep)
+  // makes the next one drive forward, the one after it back again; one that moved the
+  // robot keeps its direction. Why: logged in the garage (multi-level file, Ada seed 3,
+  // 1000 s), a robot beside a ramp's side wall, 8 deg off it with its nose away, was
+  // refused the turn in place (a corner's swing) and the reverse (toward the wall); each
+  // recovery crept 2-8 cm, and the run ended stuck at 1055 s.
+  bool recovery_flip = false;
   // Wedges of the run before a wedge also abandons its goal (0: never): the first
   // wedge_abandon - 1 only back off, every later one abandons the goal it happened on.
   // The count is per run, not per goal: counted per goal (reset at each new goal), the
@@ -116,6 +124,7 @@ struct PlannerParams {
     v("wedge_time", wedge_time);
     v("recovery_time", recovery_time);
     v("recovery_speed", recovery_speed);
+    v("recovery_flip", recovery_flip);
     v("wedge_abandon", wedge_abandon);
     v("complete_time", complete_time);
     v("no_progress_time", no_progress_time);

@@ -924,6 +924,41 @@ TEST(ExplorationPlannerRecovery, AWedgedVehicleBacksOff) {
   EXPECT_EQ(p.goalsAbandoned(), 1);
 }
 
+TEST(ExplorationPlannerRecovery, ARecoveryThatGotNowhereMakesTheNextGoTheOtherWay) {
+  // recovery_flip: pinned through the first recovery (the reverse held), the second drives
+  // forward; one that moved the robot keeps its direction. Off, every recovery reverses.
+  for (const bool flip : {false, true}) {
+    PlannerParams pp;
+    pp.recovery_flip = flip;
+    pp.wedge_abandon = 0;  // keep the goal through every wedge
+    ExplorationPlanner p(pp, FollowerParams{});
+    WindowBuilder b;
+    b.frontier(b.chain(b.add(0, 0, -1), 10, 0), 100.0);
+    update(p, b.w, at(0, 0), 0.0);
+    ASSERT_TRUE(p.hasGoal());
+    std::vector<double> dirs;  // the sign of each recovery's first command
+    double x = 0.0, last = 0.0;
+    for (int k = 0; k <= 3200; ++k) {  // 16 s at 200 Hz
+      const double t = k * 0.005;
+      const long before = p.recoveries();
+      const VelocityCommand c = p.command(at(x, 0), t, 0.005);
+      if (p.recoveries() > before) dirs.push_back(c.forward > 0.0 ? 1.0 : -1.0);
+      // Held through the first two recoveries; from the third on the robot moves as told.
+      if (p.recoveries() >= 3 && t < last + 1.0) x += c.forward * 0.005;
+      if (p.recoveries() > before) last = t;
+    }
+    ASSERT_GE(dirs.size(), 4u) << flip;
+    if (!flip) {
+      for (const double d : dirs) EXPECT_EQ(d, -1.0);
+      continue;
+    }
+    EXPECT_EQ(dirs[0], -1.0);  // first: reverse, as always
+    EXPECT_EQ(dirs[1], 1.0);   // the reverse got nowhere: forward
+    EXPECT_EQ(dirs[2], -1.0);  // nor did that: back again
+    EXPECT_EQ(dirs[3], -1.0);  // the third moved the robot: the same way again
+  }
+}
+
 TEST(ExplorationPlannerRecovery, EdgesAWedgeRemovedAreRestoredWhenNothingIsReachable) {
   // A chain from (-4, 0) east to a frontier at (10, 0), a branch from (5, 0) to another
   // at (5, 3). Pinned at (0, 0) heading east, the robot backs off twice (the second
