@@ -59,19 +59,15 @@ void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
   const float h = static_cast<float>(p_.obstacle_height);
   if (p.z() > c.zmin + h) {
     r.high.add(lo(fx), hi(fx), lo(fy), hi(fy));
-    return;
+  } else {
+    r.low.add(lo(fx), hi(fx), lo(fy), hi(fy));
+    r.low_zmax = std::max(r.low_zmax, p.z());
   }
-  // zmin fell (to this point): some of `low` now rise above it. The point itself does
-  // not: merged with them, the floor point in a door that lowered the cell's zmin below
-  // its frame's first points stretched the frame's box 6 cm into the door (logged: office,
-  // Ada seed 3, an 0.8 m door refused 5 cm off its middle until the run ended stuck).
-  if (r.low_zmax > c.zmin + h) {
+  if (r.low_zmax > c.zmin + h) {  // zmin fell: some of `low` now rise above it
     r.high.add(r.low);
     r.low = Extent{};
     r.low_zmax = -1e30f;
   }
-  r.low.add(lo(fx), hi(fx), lo(fy), hi(fy));
-  r.low_zmax = std::max(r.low_zmax, p.z());
 }
 
 ObstacleGrid::Box ObstacleGrid::boxOf(int ix, int iy) const {

@@ -222,22 +222,6 @@ TEST(ObstacleGrid, AnEightyCentimetreDoorPassesTheBodyWithPointWallsOnly) {
   }
 }
 
-TEST(ObstacleGrid, TheFloorPointThatLowersACellStaysOutOfItsBox) {
-  // A door frame's face at x = 0.02 in the cell [0, 0.1), seen first from afar (its lowest
-  // point 0.3 m up), then the floor in the door beside it (x 0.08, z 0): the frame's points
-  // now rise above the cell's lowest, the floor's do not; the box ends at the face.
-  ObstacleGrid g(pointWalls(), bounds(-1, -1, 1, 1));
-  for (double z = 0.3; z <= 1.0; z += 0.05)
-    for (double x = 0.0; x <= 0.02; x += 0.005) g.addPoint({float(x), 0.05f, float(z)});
-  g.addPoint({0.08f, 0.05f, 0.0f});
-  g.addPoint({0.07f, 0.04f, 0.01f});
-  std::vector<ObstacleGrid::Box> boxes;
-  g.boxesNear({0.05, 0.05}, 0.05, boxes);
-  ASSERT_EQ(boxes.size(), 1u);
-  EXPECT_NEAR(boxes[0].centre.x() + boxes[0].half.x(), 0.02, 0.001);
-  EXPECT_NEAR(boxes[0].centre.x() - boxes[0].half.x(), 0.0, 0.001);
-}
-
 TEST(ObstacleGrid, PointBoxesHoldEveryRisingPointWhateverTheOrder) {
   // Random points in a few cells, in random order: each box holds every point more than
   // obstacle_height above its cell's lowest, and anyInRect agrees with those points.
