@@ -1,3 +1,5 @@
+#include <cstdio>
+#include <cstdlib>
 #include "planner/exploration_planner.hpp"
 
 #include "planner/astar.hpp"
@@ -117,6 +119,7 @@ struct ExplorationPlanner::Impl {
   }
 
   void abandonGoal() {
+    if (std::getenv("SDBG")) fprintf(stderr, "ABANDON goal (%.2f,%.2f,%.2f)\n", goal_pos.x(), goal_pos.y(), goal_pos.z());
     int n = 0;
     const double r2 = pp.blacklist_radius * pp.blacklist_radius;
     for (const auto& l : lifted)
@@ -516,8 +519,9 @@ struct ExplorationPlanner::Impl {
         sp = dijkstra(graph, st);
         best = relocate();
       }
-      // Nothing open is left but frontiers beside abandoned goals: try those goals again.
-      if (best < 0 && !hold && remaining == 0 && !st.empty() && !blacklist.empty() &&
+      // Nothing open is left (retry_when_unreachable: nothing open that the roadmap
+      // reaches) but frontiers beside abandoned goals: try those goals again.
+      if (best < 0 && !hold && (remaining == 0 || pp.retry_when_unreachable) && !st.empty() && !blacklist.empty() &&
           std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return !visited[static_cast<size_t>(n)]; }) &&
           liftBlacklist(time_s)) {
         sp = dijkstra(graph, st);
@@ -751,6 +755,7 @@ struct ExplorationPlanner::Impl {
       if (pp.recovery_flip && recovery_moved < 0.25 * pp.recovery_speed * pp.recovery_time) recover_dir = -recover_dir;
       recover_from = rp;
       recovering = true;
+      if (std::getenv("SDBG")) fprintf(stderr, "WEDGE t=%.2f moved %.3f dir %.0f\n", time_s, recovery_moved, recover_dir);
       onWedged(robot, rp, time_s);
       return {recover_dir * pp.recovery_speed, 0.0};
     }

@@ -25,6 +25,12 @@ struct PlannerParams {
   // blacklist final, the default corridor run ended `stuck` with its last frontiers
   // beside abandoned goals (README, "Known limits").
   int retry_abandoned = 1;
+  // Our option (off): those goals are tried again when no open frontier is reachable,
+  // not only when none is open. Why: logged in the office (narrow-doors file, all six
+  // runs of seeds 1-3), each ended `stuck` standing without a goal for 60 s, its
+  // reachable frontiers all beside abandoned goals and the retry never made: open
+  // frontiers were left, but none the roadmap reached.
+  bool retry_when_unreachable = false;
   double wedge_time = 2.0;         // s commanded without moving (pressed against a wall) before backing off
   double recovery_time = 1.5;      // s of reversing to get free
   double recovery_speed = 0.3;     // m/s while reversing
@@ -121,6 +127,7 @@ struct PlannerParams {
     v("stuck_progress", stuck_progress);
     v("blacklist_radius", blacklist_radius);
     v("retry_abandoned", retry_abandoned);
+    v("retry_when_unreachable", retry_when_unreachable);
     v("wedge_time", wedge_time);
     v("recovery_time", recovery_time);
     v("recovery_speed", recovery_speed);

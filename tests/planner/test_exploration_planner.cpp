@@ -307,6 +307,37 @@ TEST(ExplorationPlanner, AStuckRobotAbandonsAndBlacklistsItsGoal) {
   EXPECT_EQ(p.frontiersLeft().size(), 3u);
 }
 
+// retry_when_unreachable: the abandoned goal is tried again when the open frontiers
+// left are all out of the roadmap's reach (here west, behind edges the view now refuses),
+// not only when none is open. Off, the robot stands without a goal.
+TEST(ExplorationPlanner, AbandonedGoalsAreRetriedWhenNothingOpenIsReachable) {
+  const EdgeCheck wall = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return !(std::min(a.x(), b.x()) < -5.5 && std::max(a.x(), b.x()) > -5.5);  // a wall across x = -5.5
+  };
+  for (const bool on : {false, true}) {
+    PlannerParams pp;
+    pp.wedge_time = 1e9;
+    pp.retry_when_unreachable = on;
+    ExplorationPlanner p(pp, FollowerParams{});
+    WindowBuilder b;
+    const int root = b.add(0, 0, -1);
+    b.frontier(b.chain(root, 10, 0), 100.0);
+    b.frontier(b.chain(root, -10, 0), 1.0);
+    update(p, b.w, at(0, 0), 0.0);  // seen open: every edge joins the roadmap
+    ASSERT_TRUE(p.hasGoal()) << on;
+    EXPECT_LT((p.goal() - node(10, 0)).norm(), 1e-9);
+    for (int k = 0; k <= 5000 && p.hasGoal(); ++k) p.command(at(0, 0), k * 0.005, 0.005);
+    EXPECT_EQ(p.blacklist().size(), 1u);  // east abandoned at 20 s
+    update(p, b.w, at(0, 0), 20.5, wall);
+    EXPECT_EQ(p.stats().frontiers_remembered, on ? 2 : 1) << on;  // west is open, not reachable
+    EXPECT_EQ(p.stats().blacklist_lifts, on ? 1 : 0) << on;
+    EXPECT_EQ(p.hasGoal(), on) << on;
+    if (on) {
+      EXPECT_LT((p.goal() - node(10, 0)).norm(), 1e-9);
+    }
+  }
+}
+
 // With only frontiers beside abandoned goals left, the goals are tried again, each
 // place retry_abandoned times; a robot that still cannot get there ends stuck.
 TEST(ExplorationPlanner, AbandonedGoalsAreRetriedWhenNothingElseIsLeft) {
