@@ -13,6 +13,8 @@ planner:
   centre_shift: 0.4    # waypoints move to the middle of doors and corridors, turns where they fit
   turn_clearance: 0.53 # no turn in place nearer a wall than the safety layer allows (0.42 m + 0.1 m)
   door_runs: true      # a refused edge through a door is replaced by a straight run along its axis
+  recovery_flip: true  # a wedge recovery that got nowhere drives the other way next
+  retry_when_unreachable: true  # abandoned goals are retried once no open frontier is reachable
 rrt:
   edge_check: view     # not DSVP's 0.5 m box over known free voxels: at 0.3 m voxels a door
                        # frame anywhere in a voxel leaves an 0.8-0.9 m door one or two free columns

@@ -153,6 +153,12 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_FALSE(c.gain.hits_occlude);
   Config n;
   applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
+  for (const Config& f : {c, n}) {  // both files: the two recovery options
+    EXPECT_TRUE(f.planner.recovery_flip);
+    EXPECT_TRUE(f.planner.retry_when_unreachable);
+  }
+  EXPECT_FALSE(Config{}.planner.recovery_flip);
+  EXPECT_FALSE(Config{}.planner.retry_when_unreachable);
   EXPECT_EQ(n.obstacle_grid.walls, "points");
   EXPECT_EQ(n.obstacle_grid.levels, 0.0);
   EXPECT_TRUE(n.terrain.fine_steps);
@@ -169,6 +175,8 @@ TEST(Config, OptionFilesLoad) {
       {"terrain:\n  follow_unseen: maybe\n", "terrain.follow_unseen"},
       {"gain:\n  z_minus: -0.75\n", "gain.z_minus"},
       {"gain:\n  z_plus: 0\n", "gain.z_plus"},
+      {"planner:\n  recovery_flip: sometimes\n", "planner.recovery_flip"},
+      {"planner:\n  retry_when_unreachable: 1.5\n", "planner.retry_when_unreachable"},
   };
   for (const auto& [yaml, key] : bad) {
     const std::string e = errorOf(yaml);

@@ -78,8 +78,9 @@ endfunction()
 # The office with config/options/narrow-doors.yaml, seed 5. The floor lies between what
 # 120 s reach without entering a room (583-630 m^3 at the defaults, seeds 1-5, either
 # detector) and what these runs reach (rooms entered): it fails when none is.
-# Measured: ada 736.4, dsvp 835.8 m^3 (3 and 4 rooms), with the file's door runs, fine
-# steps and stop turning (before them: 794.6 and 771.5 m^3, 3 rooms each).
+# Measured: ada 730.1, dsvp 835.8 m^3 (3 and 4 rooms), with the file's door runs, fine
+# steps, stop turning and the planner's recovery_flip and retry_when_unreachable (before
+# those two: ada 736.4; before the three: 794.6 and 771.5 m^3, 3 rooms each).
 foreach(detector ada dsvp)
   smoke_option_run(narrow-doors office ${detector} 5 ${SMOKE_DURATION} 700 -DALLOW_STUCK=ON)
 endforeach()
