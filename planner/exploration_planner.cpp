@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 #include "planner/exploration_planner.hpp"
 
 #include "planner/astar.hpp"
@@ -119,7 +117,6 @@ struct ExplorationPlanner::Impl {
   }
 
   void abandonGoal() {
-    if (std::getenv("SDBG")) fprintf(stderr, "ABANDON goal (%.2f,%.2f,%.2f)\n", goal_pos.x(), goal_pos.y(), goal_pos.z());
     int n = 0;
     const double r2 = pp.blacklist_radius * pp.blacklist_radius;
     for (const auto& l : lifted)
@@ -755,7 +752,6 @@ struct ExplorationPlanner::Impl {
       if (pp.recovery_flip && recovery_moved < 0.25 * pp.recovery_speed * pp.recovery_time) recover_dir = -recover_dir;
       recover_from = rp;
       recovering = true;
-      if (std::getenv("SDBG")) fprintf(stderr, "WEDGE t=%.2f moved %.3f dir %.0f\n", time_s, recovery_moved, recover_dir);
       onWedged(robot, rp, time_s);
       return {recover_dir * pp.recovery_speed, 0.0};
     }
