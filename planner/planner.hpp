@@ -26,10 +26,10 @@ struct PlannerParams {
   // beside abandoned goals (README, "Known limits").
   int retry_abandoned = 1;
   // Our option (off): those goals are tried again when no open frontier is reachable,
-  // not only when none is open. Why: logged in the office (narrow-doors file, all six
-  // runs of seeds 1-3), each ended `stuck` standing without a goal for 60 s, its
-  // reachable frontiers all beside abandoned goals and the retry never made: open
-  // frontiers were left, but none the roadmap reached.
+  // not only when none is open. Why: logged in the office (narrow-doors file, seeds 1-3),
+  // five of the six runs ended `stuck` standing without a goal for 60 s, their reachable
+  // frontiers all beside abandoned goals and the retry never made: open frontiers were
+  // left, but none the roadmap reached.
   bool retry_when_unreachable = false;
   double wedge_time = 2.0;         // s commanded without moving (pressed against a wall) before backing off
   double recovery_time = 1.5;      // s of reversing to get free
