@@ -40,7 +40,7 @@ struct PlannerParams {
   // robot keeps its direction. Why: logged in the garage (multi-level file, Ada seed 3,
   // 1000 s), a robot beside a ramp's side wall, 8 deg off it with its nose away, was
   // refused the turn in place (a corner's swing) and the reverse (toward the wall); each
-  // recovery crept 2-8 cm, and the run ended stuck at 1055 s.
+  // recovery got 21 cm down to 8 cm, and the run ended stuck at 1055 s.
   bool recovery_flip = false;
   // Wedges of the run before a wedge also abandons its goal (0: never): the first
   // wedge_abandon - 1 only back off, every later one abandons the goal it happened on.
