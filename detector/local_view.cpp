@@ -451,11 +451,15 @@ void LocalView::followGround(long kz0, int nz, double ref_z, const octomap::OcTr
           const long top = std::lround(z / cell_) - kz0;
           // Not where something solid stands at the vehicle's level above that ground (a
           // parked car over its unseen floor keeps its roof, a step).
-          bool solid_above = false;
-          const long kv = std::min(long(nz), top + long(std::ceil(P.vehicle_height / cell_)));
-          for (long k = std::max(top, 0L); k < kv && !solid_above; ++k) solid_above = col[k] == kOcc;
-          if (best < 0 && !solid_above && top >= 1 && top <= nz &&
-              (col[top - 1] == kUnknown || (col[top - 1] == kOcc && top < nz && col[top] == kUnknown))) {
+          const auto solidAbove = [&] {
+            const long kv = std::min(long(nz), top + long(std::ceil(P.vehicle_height / cell_)));
+            for (long k = top; k < kv; ++k)
+              if (col[k] == kOcc) return true;
+            return false;
+          };
+          if (best < 0 && top >= 1 && top <= nz &&
+              (col[top - 1] == kUnknown || (col[top - 1] == kOcc && top < nz && col[top] == kUnknown)) &&
+              !solidAbove()) {
             c = SurfaceCell{};
             carry_[n] = float(z);
             flood_[n] = 1;
