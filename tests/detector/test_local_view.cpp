@@ -757,6 +757,14 @@ void rampToAnUnseenDeck(OccupancyMap& m) {
   fill(m, {10.5, -3, 2.7}, {13, 3, 3.0}, true);  // farther on, the slab's top voxel seen from below
 }
 
+// The view's follow up to 4 m from the robot's level, with follow_unseen on or off.
+TerrainParams followParams(bool unseen) {
+  TerrainParams tp;
+  tp.follow_ground = 4.0;
+  tp.follow_unseen = unseen;
+  return tp;
+}
+
 // TerrainParams::follow_unseen: beyond the ramp's top the deck's columns have no surface
 // within a step of the ramp. Without the option the floor under the deck, followed round
 // the ramp's sides, takes them and the ramp's top reads as a 3 m cliff; with it they are
@@ -766,10 +774,7 @@ TEST(LocalView, FollowUnseenLeavesTheUnseenDeckBeyondARampsTopUnknown) {
   OccupancyMap m(params(0.3));
   rampToAnUnseenDeck(m);
   for (const bool unknown : {false, true}) {
-    TerrainParams tp;
-    tp.follow_ground = 4.0;
-    tp.follow_unseen = unknown;
-    LocalView v(tp);
+    LocalView v(followParams(unknown));
     v.build(m, rect(-3, -3, 12.5, 3), 2.4, Eigen::Vector2d(6.7, 0.0));
     const SurfaceCell* deck = v.cell(10.0, 0.0);
     ASSERT_NE(deck, nullptr);
@@ -813,10 +818,8 @@ TEST(LocalView, FollowUnseenTakesAHitSurfaceWithinAStepBeforeTheFloorBelow) {
   rampToAnUnseenDeck(m);
   fill(m, {8.4, -3, 0}, {13, 3, 3.6}, false);  // the slab voted free, the air below and above seen
   for (const bool unseen : {false, true}) {
-    TerrainParams tp;
-    tp.follow_ground = 4.0;
+    TerrainParams tp = followParams(unseen);
     tp.hit_surfaces = true;
-    tp.follow_unseen = unseen;
     LocalView v(tp);
     v.build(m, rect(-3, -3, 12.5, 3), 2.4, Eigen::Vector2d(6.7, 0.0));
     const SurfaceCell* deck = v.cell(11.5, 0.0);
@@ -840,10 +843,7 @@ TEST(LocalView, FollowUnseenKeepsACarOverItsUnseenFloor) {
   fill(m, {2.1, -0.9, 0.3}, {3.3, 0.9, 1.5}, true);    // the car's body, its roof at 1.5 m
   fill(m, {2.1, -0.9, 1.5}, {3.3, 0.9, 3.0}, false);   // the air over it
   for (const bool unseen : {false, true}) {
-    TerrainParams tp;
-    tp.follow_ground = 4.0;
-    tp.follow_unseen = unseen;
-    LocalView v(tp);
+    LocalView v(followParams(unseen));
     v.build(m, rect(-3, -3, 6, 3), 0.0, Eigen::Vector2d(0.0, 0.0));
     const SurfaceCell* car = v.cell(2.75, 0.0);
     ASSERT_NE(car, nullptr);
