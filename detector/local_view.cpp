@@ -408,6 +408,8 @@ void LocalView::followGround(long kz0, int nz, double ref_z, const octomap::OcTr
   const double lo = ref_z - P.follow_ground, hi = ref_z + P.follow_ground;
   flood_.assign(cells_.size(), 0);
   if (P.follow_unseen) carry_.assign(cells_.size(), 0.0f);
+  // The car rule's first voxel above the unseen ground's (-1: no rule).
+  const long car_from = P.follow_unseen_cars == "none" ? -1 : P.follow_unseen_cars == "above" ? 1 : 0;
   queue_.clear();
   for (std::size_t i = 0; i < cells_.size(); ++i)
     if (cells_[i].known && std::abs(cells_[i].z - ref_z) <= step) {
@@ -453,13 +455,13 @@ void LocalView::followGround(long kz0, int nz, double ref_z, const octomap::OcTr
           // parked car over its unseen floor keeps its roof, a step).
           const auto solidAbove = [&] {
             const long kv = std::min(long(nz), top + long(std::ceil(P.vehicle_height / cell_)));
-            for (long k = top; k < kv; ++k)
+            for (long k = top + car_from; k < kv; ++k)
               if (col[k] == kOcc) return true;
             return false;
           };
           if (best < 0 && top >= 1 && top <= nz &&
               (col[top - 1] == kUnknown || (col[top - 1] == kOcc && top < nz && col[top] == kUnknown)) &&
-              !solidAbove()) {
+              !(car_from >= 0 && solidAbove())) {
             c = SurfaceCell{};
             carry_[n] = float(z);
             flood_[n] = 1;

@@ -82,6 +82,16 @@ struct TerrainParams {
   // lower, reached round the ramp's walls; the crest read as a cliff and the robot turned
   // back 3-4 m before it.
   bool follow_unseen = false;
+  // With follow_unseen, the car rule: a column with something occupied within the vehicle's
+  // height above the unseen ground is not left unknown (a parked car over its unseen floor
+  // keeps its roof, a step). Where the scan for it starts: "ground", the ground's own voxel
+  // (the first form); "above", the voxel above it (a slope rising into the ground's voxel
+  // is no car); "none", no car rule. Why the rule (logged: garage, Ada seed 6, with the
+  // multi-level file): without it the follow went on under the parked cars and the robot
+  // stood `stuck` among them at 257 s. Why "above" (measured, README): from the ground's
+  // voxel the rule took 20 deg slopes for cars where the ground rises within a voxel along
+  // a chain of unseen cells, and hillside runs stranded on the slope.
+  std::string follow_unseen_cars = "ground";
   // Our option, off: where a column holds no surface in the band (and is no obstacle), a
   // free voxel that held a LiDAR hit (OccupancyMap::hits; the run records them when this
   // is on), with free above, is taken for one. At 0.35 m a garage deck's 0.3 m slab lies
@@ -113,6 +123,7 @@ struct TerrainParams {
     v("search_down", search_down);
     v("follow_ground", follow_ground);
     v("follow_unseen", follow_unseen);
+    v("follow_unseen_cars", follow_unseen_cars);
     v("hit_surfaces", hit_surfaces);
     v("window_margin", window_margin);
     v("slope_radius", slope_radius);

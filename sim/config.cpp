@@ -352,6 +352,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   oneOf("ada.attempt_limit", c.ada.attempt_limit, {"loop_count", "cap"});
   oneOf("dsvp.keep", c.dsvp.keep, {"graph", "window"});
   oneOf("rrt.edge_check", c.rrt.edge_check, {"box", "view"});
+  oneOf("terrain.follow_unseen_cars", c.terrain.follow_unseen_cars, {"ground", "above", "none"});
   oneOf("gain.fov_rule", c.gain.fov_rule, {"code", "symmetric", "off"});
   oneOf("episode.window_cadence", c.episode.window_cadence, {"goal", "period"});
   oneOf("planner.frontier_check", c.planner.frontier_check, {"turn", "body"});

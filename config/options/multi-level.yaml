@@ -8,6 +8,8 @@ terrain:
   follow_ground: 4     # the view follows the ground up ramps and slopes past its 1.5 m band
   hit_surfaces: true   # a free voxel that held a hit is a surface where a column has none (thin slabs)
   follow_unseen: true  # the follow takes those within a step, and leaves ground it cannot see unknown
+  follow_unseen_cars: none # no car rule: from the ground's voxel it took 20 deg slopes for cars
+                           # (hillside), from the voxel above it lost the garage's climbs (README)
 gain:
   z_minus: 0.75        # the gain's band reaches down to the ground (DSVP's kRangeZMinus is 0.4):
                        # a deck's unseen floor beyond a ramp's crest counts

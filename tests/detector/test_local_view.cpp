@@ -852,6 +852,53 @@ TEST(LocalView, FollowUnseenKeepsACarOverItsUnseenFloor) {
     EXPECT_FALSE(car->traversable);
     EXPECT_FALSE(v.edgeTraversable({0.0, 0.0, 0.75}, {5.0, 0.0, 0.75})) << unseen;
   }
+  // The rule from the voxel above the ground's keeps the car too (its body from 0.3 m);
+  // with no rule the follow takes the car's columns for unseen ground.
+  for (const char* from : {"above", "none"}) {
+    TerrainParams tp = followParams(true);
+    tp.follow_unseen_cars = from;
+    LocalView v(tp);
+    v.build(m, rect(-3, -3, 6, 3), 0.0, Eigen::Vector2d(0.0, 0.0));
+    const bool rule = std::string(from) == "above";
+    EXPECT_EQ(v.cell(2.75, 0.0)->known, rule) << from;
+    EXPECT_FALSE(v.edgeTraversable({0.0, 0.0, 0.75}, {5.0, 0.0, 0.75})) << from;
+  }
+}
+
+// The car rule's start (follow_unseen_cars). A 20 deg slope up from the floor, then one
+// column where the ground rises into the voxel above the slope's top (z 1.5-1.8), seen at
+// a grazing angle: unseen below it and above it; beyond it the ground at 1.8, seen, but
+// above the view's band. From the ground's own voxel the rule takes that rising voxel for
+// a car's body: the column is not followed, nor the ground beyond it. From the voxel above
+// it ("above", or with none) the column is unseen ground, left unknown, and the follow
+// goes on through it to the ground beyond.
+TEST(LocalView, FollowUnseenCarRuleFromAboveTheGroundFollowsARisingSlope) {
+  OccupancyMap m(params(0.3));
+  const double slope = std::tan(20.0 * 3.14159265358979 / 180.0);
+  // Seen 1 m past the view's area on every side, so that the follow cannot go round.
+  heightField(m, -4, 0, -4, 4, [](double, double) { return 0.0; });
+  heightField(m, 0, 3.9, -4, 4, [&](double x, double) { return x * slope; });  // top 1.5 at its end
+  fill(m, {3.9, -4, 1.5}, {4.2, 4, 1.8}, true);   // the rising voxel, nothing seen below or above
+  fill(m, {4.2, -4, 1.5}, {7, 4, 1.8}, true);     // the ground beyond, top 1.8
+  fill(m, {4.2, -4, 1.8}, {7, 4, 3.6}, false);
+  for (const char* from : {"ground", "above", "none"}) {
+    TerrainParams tp = followParams(true);
+    tp.follow_unseen_cars = from;
+    LocalView v(tp);
+    v.build(m, rect(-3, -3, 6, 3), 0.0, Eigen::Vector2d(-1.0, 0.0));
+    const bool followed = std::string(from) != "ground";
+    const SurfaceCell* top = v.cell(3.75, 0.0);
+    ASSERT_TRUE(top->known);
+    EXPECT_NEAR(top->z, 1.5, 1e-6);
+    const SurfaceCell* rising = v.cell(4.05, 0.0);
+    EXPECT_FALSE(rising->known) << from;
+    EXPECT_FALSE(rising->obstacle) << from;
+    const SurfaceCell* beyond = v.cell(5.0, 0.0);
+    EXPECT_EQ(beyond->known, followed) << from;
+    if (followed) {
+      EXPECT_NEAR(beyond->z, 1.8, 1e-6) << from;
+    }
+  }
 }
 
 TEST(LocalView, EmptyAreaAndEmptyMap) {

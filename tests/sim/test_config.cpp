@@ -148,6 +148,8 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_TRUE(c.terrain.hit_surfaces);
   EXPECT_EQ(c.terrain.follow_ground, 4.0);
   EXPECT_TRUE(c.terrain.follow_unseen);
+  EXPECT_EQ(c.terrain.follow_unseen_cars, "none");
+  EXPECT_EQ(Config{}.terrain.follow_unseen_cars, "ground");
   EXPECT_EQ(c.gain.z_minus, 0.75);
   EXPECT_EQ(c.gain.z_plus, 0.4);
   EXPECT_FALSE(c.gain.hits_occlude);
@@ -173,6 +175,7 @@ TEST(Config, OptionFilesLoad) {
       {"planner:\n  door_runs: 2\n", "planner.door_runs"},
       {"terrain:\n  fine_steps: yes please\n", "terrain.fine_steps"},
       {"terrain:\n  follow_unseen: maybe\n", "terrain.follow_unseen"},
+      {"terrain:\n  follow_unseen_cars: perhaps\n", "terrain.follow_unseen_cars"},
       {"gain:\n  z_minus: -0.75\n", "gain.z_minus"},
       {"gain:\n  z_plus: 0\n", "gain.z_plus"},
       {"planner:\n  recovery_flip: sometimes\n", "planner.recovery_flip"},
