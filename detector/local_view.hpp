@@ -88,9 +88,10 @@ struct TerrainParams {
   // (the first form); "above", the voxel above it (a slope rising into the ground's voxel
   // is no car); "none", no car rule. Why the rule (logged: garage, Ada seed 6, with the
   // multi-level file): without it the follow went on under the parked cars and the robot
-  // stood `stuck` among them at 257 s. Why "above" (measured, README): from the ground's
-  // voxel the rule took 20 deg slopes for cars where the ground rises within a voxel along
-  // a chain of unseen cells, and hillside runs stranded on the slope.
+  // stood `stuck` among them at 257 s. Measured (README): from the ground's voxel the rule
+  // takes 20 deg slopes for cars (the ground rising into that voxel along a chain of unseen
+  // cells) and hillside runs stranded on the slope; from the voxel above it fewer garage
+  // runs climbed; the multi-level file has "none".
   std::string follow_unseen_cars = "ground";
   // Our option, off: where a column holds no surface in the band (and is no obstacle), a
   // free voxel that held a LiDAR hit (OccupancyMap::hits; the run records them when this

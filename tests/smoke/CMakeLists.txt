@@ -94,8 +94,8 @@ smoke_option_run(multi-level decks ada 2 300 3500 -DREACH_LEVEL=1)
 smoke_option_run(multi-level decks dsvp 3 300 3500 -DREACH_LEVEL=1)
 # The garage with the file, Ada seed 5, 650 s: the vehicle must reach deck 1 (at 588.8 s
 # when measured; no run of seeds 1-6 reaches it sooner with the file). The floor lies
-# between what 650 s explore on deck 0 (15872.6-18121.3 m^3, the other 11 runs of seeds
-# 1-6) and this run (22507.3 m^3).
+# between what 650 s explore on deck 0 (15872.6-18121.3 m^3, the other 10 runs of seeds
+# 1-6 at 650 s; Ada seed 6 ended `stuck` at 257 s) and this run (22507.3 m^3).
 smoke_option_run(multi-level garage ada 5 650 20000 -DREACH_LEVEL=1)
 
 add_test(NAME smoke.cli
