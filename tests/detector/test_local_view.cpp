@@ -874,7 +874,7 @@ TEST(LocalView, FollowUnseenKeepsACarOverItsUnseenFloor) {
 // goes on through it to the ground beyond.
 TEST(LocalView, FollowUnseenCarRuleFromAboveTheGroundFollowsARisingSlope) {
   OccupancyMap m(params(0.3));
-  const double slope = std::tan(20.0 * 3.14159265358979 / 180.0);
+  const double slope = std::tan(20.0 * M_PI / 180.0);
   // Seen 1 m past the view's area on every side, so that the follow cannot go round.
   heightField(m, -4, 0, -4, 4, [](double, double) { return 0.0; });
   heightField(m, 0, 3.9, -4, 4, [&](double x, double) { return x * slope; });  // top 1.5 at its end
