@@ -55,21 +55,42 @@ void SafetyFilter::gather(const LocalView& view, const ObstacleGrid* grid, const
       }
 }
 
+void SafetyFilter::setLean(const Pose& robot) {
+  lean_.setZero();
+  if (!p_.lean) return;
+  // The body's up axis, tilted with the ground; the top stands `height` along it.
+  const Eigen::Vector3d up = robot.rotation().col(2);
+  lean_ = body_.height * up.head<2>();
+}
+
+SafetyFilter::BodyRect SafetyFilter::bodyAt(const Eigen::Vector2d& p, double c, double s) const {
+  BodyRect b{p, c, s, 0.5 * body_.length, 0.5 * body_.width};
+  if (lean_.x() == 0.0 && lean_.y() == 0.0) return b;
+  // The footprint and the same rectangle moved by the lean: their bounding rectangle
+  // along the body's axes (the ground's normal is taken as fixed over a roll-out).
+  b.centre += 0.5 * lean_;
+  b.hl += 0.5 * std::abs(c * lean_.x() + s * lean_.y());
+  b.hw += 0.5 * std::abs(-s * lean_.x() + c * lean_.y());
+  return b;
+}
+
 double SafetyFilter::nearestGap(const Eigen::Vector2d& p, double yaw) const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  const BodyRect b = bodyAt(p, std::cos(yaw), std::sin(yaw));
   double best = kInf;
-  for (const auto& cell : cells_) best = std::min(best, gap(cell, p, c, s));
-  for (const auto& box : boxes_) best = std::min(best, boxGap(box, p, c, s));
+  for (const auto& cell : cells_) best = std::min(best, gap(cell, b));
+  for (const auto& box : boxes_) best = std::min(best, boxGap(box, b));
   return best;
 }
 
-double SafetyFilter::boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p, double c, double s) const {
+double SafetyFilter::boxGap(const Eigen::Vector4d& box, const BodyRect& body) const {
   // Separating axes of the two rectangles (the body's and the box's): the largest
   // separation is the gap where a face is nearest (a wall's face: exact); when they
   // overlap, minus the smallest penetration. Beside the body the gap across it is
   // weighed with side_clearance.
+  const Eigen::Vector2d& p = body.centre;
+  const double c = body.c, s = body.s;
   const double dx = box.x() - p.x(), dy = box.y() - p.y(), hx = box.z(), hy = box.w();
-  const double hl = 0.5 * body_.length, hw = 0.5 * body_.width, ac = std::abs(c), as = std::abs(s);
+  const double hl = body.hl, hw = body.hw, ac = std::abs(c), as = std::abs(s);
   const double su = std::abs(c * dx + s * dy) - (hl + hx * ac + hy * as);
   const double sv = std::abs(-s * dx + c * dy) - (hw + hx * as + hy * ac);
   const double sx = std::abs(dx) - (ac * hl + as * hw + hx);
@@ -98,19 +119,22 @@ double SafetyFilter::boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p
   return std::sqrt(d2);
 }
 
-double SafetyFilter::gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double c, double s) const {
+double SafetyFilter::gap(const Eigen::Vector3d& cell, const BodyRect& b) const {
+  const Eigen::Vector2d& p = b.centre;
+  const double c = b.c, s = b.s;
   const double dx = cell.x() - p.x(), dy = cell.y() - p.y();
   const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
   // Signed distance from the body's rectangle, less the cell's half size: negative when
   // they overlap, by how much. (Clamped at 0, every motion of a body already touching a
   // cell looked harmless, and a turn in place there swung a corner into a wall.)
-  const double ex = std::abs(lx) - 0.5 * body_.length, ey = std::abs(ly) - 0.5 * body_.width;
+  const double ex = std::abs(lx) - b.hl, ey = std::abs(ly) - b.hw;
   if (ex <= 0.0 && side_extra_ > 0.0) return sideGap(ey - cell.z());  // alongside the body
   const double ox = std::max(ex, 0.0), oy = std::max(ey, 0.0);
   return std::sqrt(ox * ox + oy * oy) + std::min(std::max(ex, ey), 0.0) - cell.z();
 }
 
 double SafetyFilter::clearanceAt(const LocalView& view, const ObstacleGrid* grid, const Pose& robot, double radius) {
+  setLean(robot);
   gather(view, grid, robot.position.head<2>(), radius);
   return nearestGap(robot.position.head<2>(), robot.yaw);
 }
@@ -139,7 +163,7 @@ double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const Veloc
   }
   // A cell farther than this from the box cannot set a gap below `floor`... nor any
   // gap the caller compares: it is at least reach - half_diag away from every pose.
-  const double reach = half_diag_ + std::max(floor, p_.clearance) + 0.5;
+  const double reach = half_diag_ + lean_.norm() + std::max(floor, p_.clearance) + 0.5;
   near.clear();
   for (const auto& cell : cells_)
     if (cell.x() >= lo.x() - reach && cell.x() <= hi.x() + reach && cell.y() >= lo.y() - reach &&
@@ -153,9 +177,9 @@ double SafetyFilter::rollout(const Eigen::Vector2d& p0, double yaw0, const Veloc
       near_boxes.push_back(&box);
   double best = kInf;
   for (const Eigen::Vector3d& q : poses) {
-    const double cy = std::cos(q.z()), sy = std::sin(q.z());
-    for (const Eigen::Vector3d* cell : near) best = std::min(best, gap(*cell, q.head<2>(), cy, sy));
-    for (const Eigen::Vector4d* box : near_boxes) best = std::min(best, boxGap(*box, q.head<2>(), cy, sy));
+    const BodyRect b = bodyAt(q.head<2>(), std::cos(q.z()), std::sin(q.z()));
+    for (const Eigen::Vector3d* cell : near) best = std::min(best, gap(*cell, b));
+    for (const Eigen::Vector4d* box : near_boxes) best = std::min(best, boxGap(*box, b));
     if (best < floor) break;  // below what any use of the margin needs
   }
   return best;
@@ -168,11 +192,12 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
   const bool wants_motion = std::abs(desired.forward) > 1e-6 || std::abs(desired.yaw_rate) > 1e-6;
   bool forced_stop = false;
   if (p_.enabled && wants_motion) {
+    setLean(robot);
     const Eigen::Vector2d p = robot.position.head<2>();
     const double a = std::max(body_.max_accel, 1e-3);
     const double vmax = std::max({body_.max_speed, std::abs(speed_), std::abs(desired.forward)});
     const double reach = vmax * p_.hold_s + vmax * vmax / (2.0 * a) + p_.step_s * vmax;
-    gather(view, grid, p, half_diag_ + p_.clearance + reach + 0.25);
+    gather(view, grid, p, half_diag_ + lean_.norm() + p_.clearance + reach + 0.25);
     if (!cells_.empty() || !boxes_.empty()) {
       const double now = nearestGap(p, robot.yaw);
       // Already closer than the clearance (a narrow passage, or the view changed):

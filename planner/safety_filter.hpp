@@ -61,6 +61,15 @@ struct SafetyParams {
   // from a door frame at 1.6 m/s, the robot was stopped straight 0.5 m before the frame
   // and slid into it (a collision).
   bool stop_turning = false;
+  // Our option (off by default): on a slope the body leans with the ground, so its top
+  // (SafetyBody::height above the wheels) stands off its footprint by height x sin(tilt)
+  // downhill, and the layer checks the bounding rectangle of the footprint and the
+  // top's outline (the robot's roll and pitch now, held over the roll-out) instead of
+  // the footprint alone. Why: on the hillside's 20 deg slope, driving across it with the
+  // narrow-doors file's side_clearance of 0.03 m, the footprint kept 0.12 m from a trunk
+  // downhill while the top, 0.137 m out, touched it (Ada seed 3, a collision at
+  // 1187.9 s). Off, runs on flat ground stay as they were to the bit.
+  bool lean = false;
 
   template <class V>
   void visit(V& v) {
@@ -75,6 +84,7 @@ struct SafetyParams {
     v("creep_speed", creep_speed);
     v("view_cell_extent", view_cell_extent);
     v("stop_turning", stop_turning);
+    v("lean", lean);
   }
 };
 
@@ -84,6 +94,7 @@ struct SafetyBody {
   double width = 0.6;      // m
   double max_accel = 2.5;  // m/s^2, also the braking deceleration
   double max_speed = 2.0;  // m/s
+  double height = 0.4;     // m, the top of the chassis above the ground contact (SafetyParams::lean)
 };
 
 struct SafetyStats {
@@ -118,11 +129,21 @@ class SafetyFilter {
   double rollout(const Eigen::Vector2d& p, double yaw, const VelocityCommand& c, double floor) const;
   // Smallest gap over cells_ to the body at p, yaw.
   double nearestGap(const Eigen::Vector2d& p, double yaw) const;
-  // Gap between the square cell (x, y, half size) and the body at p, heading (cos, sin).
-  double gap(const Eigen::Vector3d& cell, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
-  // Gap between the axis-aligned box (x, y, half sizes) and the body (ObstacleGridParams::walls
-  // "points").
-  double boxGap(const Eigen::Vector4d& box, const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
+  // The rectangle checked for the body at p, heading (cos, sin): the footprint, or with
+  // `lean` the bounding rectangle of the footprint and its top's outline.
+  struct BodyRect {
+    Eigen::Vector2d centre;
+    double c, s;    // heading
+    double hl, hw;  // half length, half width
+  };
+  BodyRect bodyAt(const Eigen::Vector2d& p, double cos_yaw, double sin_yaw) const;
+  // Gap between the square cell (x, y, half size) and the body rectangle.
+  double gap(const Eigen::Vector3d& cell, const BodyRect& b) const;
+  // Gap between the axis-aligned box (x, y, half sizes) and the body rectangle
+  // (ObstacleGridParams::walls "points").
+  double boxGap(const Eigen::Vector4d& box, const BodyRect& b) const;
+  // The horizontal offset of the body's top from its footprint (lean), set per call.
+  void setLean(const Pose& robot);
   // A gap across the body to an obstacle alongside it, as the layer weighs it (side_clearance).
   double sideGap(double g) const {
     return g <= 0.0 ? g : g + side_extra_ * std::min(1.0, g / side_clearance_);
@@ -133,6 +154,7 @@ class SafetyFilter {
   double side_extra_ = 0.0;  // clearance - side_clearance
   SafetyBody body_;
   double half_diag_;                    // half the body's diagonal
+  Eigen::Vector2d lean_ = Eigen::Vector2d::Zero();  // top's offset from the footprint (world x, y)
   void gather(const LocalView& view, const ObstacleGrid* grid, const Eigen::Vector2d& p, double radius);
 
   double speed_ = 0.0;                  // modelled forward speed (m/s)

@@ -33,7 +33,8 @@ class ExplorationAutonomy : public Autonomy {
         planner_(c.planner, c.follower),
         view_(c.terrain),
         grid_(c.obstacle_grid, bounds),
-        safety_(c.safety, SafetyBody{c.vehicle.length, c.vehicle.width, c.vehicle.max_accel, c.vehicle.max_speed}),
+        safety_(c.safety, SafetyBody{c.vehicle.length, c.vehicle.width, c.vehicle.max_accel, c.vehicle.max_speed,
+                                           c.vehicle.body_height}),
         // The view covers every window either detector can choose: Ada's window is
         // the rectangle of the scan points within the mapping range, DSVP's is
         // +-half_extent; plus the terrain margin for edges leaving the window.

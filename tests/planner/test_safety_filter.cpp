@@ -417,6 +417,56 @@ TEST(SafetyFilter, SideClearanceCountsAGapBesideTheBodyAsTheClearance) {
   }
 }
 
+// On a 20 deg cross slope the body's top (0.4 m up) leans 0.4 sin 20 = 0.137 m downhill
+// of its footprint: with `lean` a wall 0.12 m beside the footprint's downhill side is
+// 0.017 m inside the top's outline, one 0.12 m uphill keeps its gap (hillside, Ada
+// seed 3 with the narrow-doors file: the top touched a trunk the footprint cleared).
+TEST(SafetyFilter, LeanChecksTheTiltedBodysTopOnASlope) {
+  const LocalView view;
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  SafetyParams sp;
+  sp.lean = true;
+  SafetyFilter lean(sp), upright;
+  Pose robot = at(0, 0, M_PI / 2);  // heading +y
+  robot.roll = -20.0 * M_PI / 180.0;  // the body's up axis leans towards -x
+  ASSERT_NEAR(robot.rotation().col(2).x(), -std::sin(20.0 * M_PI / 180.0), 1e-12);
+  const double lean_m = 0.4 * std::sin(20.0 * M_PI / 180.0);
+  for (const double face : {-0.42, 0.42}) {
+    ObstacleGrid g(gp, bounds());
+    for (double y = -2; y <= 2; y += 0.01)
+      for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(face), float(y), float(z)});
+    EXPECT_NEAR(upright.clearanceAt(view, &g, robot, 3.0), 0.12, 0.002) << face;
+    const double expect = face < 0 ? 0.12 - lean_m : 0.12;
+    EXPECT_NEAR(lean.clearanceAt(view, &g, robot, 3.0), expect, 0.002) << face;
+  }
+  // Level, the lean is nothing.
+  ObstacleGrid g(gp, bounds());
+  for (double y = -2; y <= 2; y += 0.01)
+    for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(-0.42), float(y), float(z)});
+  EXPECT_EQ(lean.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0), upright.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0));
+}
+
+// Driving past a trunk downhill of the path on that slope: the upright check lets the
+// full-speed command through, with `lean` the layer slows or stops before the top hits it.
+TEST(SafetyFilter, LeanRefusesDrivingPastATrunkTheTopWouldTouch) {
+  const LocalView view;
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  ObstacleGrid g(gp, bounds());
+  pole(g, -0.43, 0.45);  // 0.13 m out from the footprint's downhill side, 0.15 m ahead of its front
+  SafetyParams sp;
+  sp.lean = true;
+  SafetyFilter lean(sp), upright;
+  Pose robot = at(0, 0, M_PI / 2);
+  robot.roll = -20.0 * M_PI / 180.0;
+  const VelocityCommand c{1.0, 0.0};
+  const VelocityCommand up = upright.filter(view, &g, robot, c, 0.005);
+  EXPECT_EQ(up.forward, 1.0);
+  EXPECT_LT(lean.filter(view, &g, robot, c, 0.005).forward, 1.0);
+  EXPECT_GT(lean.stats().vetoed, 0);
+}
+
 TEST(SafetyFilter, WithPointWallsAPostOffACornerReadsItsDistance) {
   // A thin post 0.2 m out on the diagonal from the body's front-left corner: 0.2 m off,
   // where the separating axes alone read 0.141 (0.2 / sqrt 2 along each).

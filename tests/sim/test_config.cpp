@@ -153,6 +153,8 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_EQ(c.gain.z_minus, 0.75);
   EXPECT_EQ(c.gain.z_plus, 0.4);
   EXPECT_FALSE(c.gain.hits_occlude);
+  EXPECT_TRUE(c.safety.lean);
+  EXPECT_FALSE(Config{}.safety.lean);
   Config n;
   applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
   for (const Config& f : {c, n}) {  // both files: the two recovery options
@@ -173,6 +175,7 @@ TEST(Config, OptionFilesLoad) {
       {"terrain:\n  follow_ground: -4\n", "terrain.follow_ground"},
       {"terrain:\n  hit_surfaces: maybe\n", "terrain.hit_surfaces"},
       {"planner:\n  door_runs: 2\n", "planner.door_runs"},
+      {"safety:\n  lean: 0.4\n", "safety.lean"},
       {"terrain:\n  fine_steps: yes please\n", "terrain.fine_steps"},
       {"terrain:\n  follow_unseen: maybe\n", "terrain.follow_unseen"},
       {"terrain:\n  follow_unseen_cars: perhaps\n", "terrain.follow_unseen_cars"},
