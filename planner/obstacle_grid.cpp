@@ -11,6 +11,7 @@ ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds)
   if (p_.walls != "cell" && p_.walls != "points")
     throw std::invalid_argument("obstacle grid: walls must be cell or points");
   if (p_.levels < 0.0) throw std::invalid_argument("obstacle grid: levels must be >= 0");
+  if (p_.raised < 0.0) throw std::invalid_argument("obstacle grid: raised must be >= 0");
   points_ = p_.walls == "points";
   origin_ = bounds.min;
   nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / p_.cell)));
@@ -18,6 +19,24 @@ ObstacleGrid::ObstacleGrid(const ObstacleGridParams& params, const Rect& bounds)
   cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), Cell{});
   if (points_) rises_.assign(cells_.size(), Rise{});
   if (p_.levels > 0.0) levels_.assign(cells_.size(), 0.0f);
+  if (p_.raised > 0.0) raised_.assign(cells_.size(), 0);
+}
+
+void ObstacleGrid::markRaised(int ix, int iy) {
+  const std::size_t i = at(ix, iy);
+  const Cell& c = cells_[i];
+  const float h = static_cast<float>(p_.raised);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int jx = ix + dx, jy = iy + dy;
+      if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= nx_ || jy >= ny_) continue;
+      const std::size_t j = at(jx, jy);
+      const Cell& n = cells_[j];
+      if (n.zmax < n.zmin) continue;  // no points
+      if (!levels_.empty() && std::abs(levels_[j] - levels_[i]) > static_cast<float>(p_.levels)) continue;
+      if (c.zmin > n.zmax + h) raised_[i] = 1;
+      if (n.zmin > c.zmax + h) raised_[j] = 1;
+    }
 }
 
 ObstacleGrid::Range ObstacleGrid::cellsTouching(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
@@ -44,11 +63,13 @@ void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
     if (c.zmax >= c.zmin && std::abs(level - ground_) > static_cast<float>(p_.levels)) {
       c = Cell{};  // another level's points
       if (points_) rises_[at(ix, iy)] = Rise{};
+      if (!raised_.empty()) raised_[at(ix, iy)] = 0;
     }
     if (c.zmax < c.zmin) level = ground_;  // the cell's first point
   }
   c.zmin = std::min(c.zmin, p.z());
   c.zmax = std::max(c.zmax, p.z());
+  if (!raised_.empty()) markRaised(ix, iy);
   if (!points_) return;
   // The point's place within the cell, rounded outwards to 1/255 of it.
   Rise& r = rises_[at(ix, iy)];

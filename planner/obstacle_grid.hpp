@@ -45,6 +45,14 @@ struct ObstacleGridParams {
   // "wall" that refused every edge onto deck 1; in the decks the tall end of a ramp's wedge,
   // seen from the deck below, was a wall under the ramp's top (logged; README).
   double levels = 0.0;
+  // m; 0 (default): off. Our option: a cell whose lowest point lies more than this above
+  // the highest point of a neighbouring cell (of the same level) is an obstacle too, a step
+  // up seen across two cells. Why: a chair seen only from above and from afar has its top
+  // hit in cells whose points span 2 cm (its near faces hidden below the lowest beam),
+  // which the span rule reads as ground; office, DSVP seed 1 with both option files:
+  // turning in place beside it, a corner hit the chair at 34.5 s. At least 0.1 m plus the
+  // step height: a 20 deg slope rises 0.10 m across two diagonal cells' far points (0.28 m).
+  double raised = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -55,6 +63,7 @@ struct ObstacleGridParams {
     v("max_range", max_range);
     v("walls", walls);
     v("levels", levels);
+    v("raised", raised);
   }
 };
 
@@ -122,7 +131,7 @@ class ObstacleGrid {
   bool index(double x, double y, int& ix, int& iy) const;
   bool isObstacle(std::size_t i) const {
     const Cell& c = cells_[i];
-    return c.zmax - c.zmin > p_.obstacle_height &&
+    return (c.zmax - c.zmin > p_.obstacle_height || (!raised_.empty() && raised_[i])) &&
            (levels_.empty() || std::abs(levels_[i] - ground_) <= static_cast<float>(p_.levels));
   }
   std::size_t at(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx_ + ix; }
@@ -139,6 +148,10 @@ class ObstacleGrid {
   // without the option), and the ground of the latest scan.
   std::vector<float> levels_;
   float ground_ = 0.0f;
+  // ObstacleGridParams::raised: per cell, whether it was seen a step above a neighbour
+  // (kept: points only add; cleared with the cell's points when another level's come).
+  std::vector<std::uint8_t> raised_;
+  void markRaised(int ix, int iy);
 };
 
 }  // namespace explore

@@ -410,6 +410,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("terrain.search_down", c.terrain.search_down);
   nonneg("terrain.follow_ground", c.terrain.follow_ground);
   nonneg("obstacle_grid.levels", c.obstacle_grid.levels);
+  nonneg("obstacle_grid.raised", c.obstacle_grid.raised);
   positive("terrain.slope_radius", c.terrain.slope_radius);
   positive("render.voxel_m", c.render.voxel_m);
   positive("episode.duration_s", c.episode.duration_s);

@@ -13,8 +13,6 @@ terrain:
 gain:
   z_minus: 0.75        # the gain's band reaches down to the ground (DSVP's kRangeZMinus is 0.4):
                        # a deck's unseen floor beyond a ramp's crest counts
-safety:
-  lean: true           # the layer checks the body leaning with a slope (its top 0.137 m downhill at 20 deg)
 planner:
   recovery_flip: true  # a wedge recovery that got nowhere (reverse held beside a ramp's wall) drives forward next
   retry_when_unreachable: true  # abandoned goals are retried once no open frontier is reachable

@@ -56,6 +56,37 @@ TEST(ObstacleGrid, AStepBelowTheWheelCentreIsAnObstacle) {
   EXPECT_FALSE(g.obstacle(1.05, 0.05));
 }
 
+// obstacle_grid.raised: a chair's top seen alone (its points span 2 cm) beside seen floor
+// 0.43 m below is an obstacle; without the option it reads as ground. A 20 deg slope
+// sampled sparsely (a point per cell at its far corner) and a 10 cm step are not.
+TEST(ObstacleGrid, RaisedMarksATopSeenAboveTheFloorBesideIt) {
+  ObstacleGridParams on;
+  on.raised = 0.2;
+  ObstacleGrid plain(ObstacleGridParams{}, bounds(-5, -5, 5, 5)), g(on, bounds(-5, -5, 5, 5));
+  for (ObstacleGrid* q : {&plain, &g}) {
+    for (double x = 0.0; x < 0.5; x += 0.02) q->addPoint({float(x), 0.05f, 0.88f + 0.02f * float(x > 0.2)});  // the top
+    for (double x = 0.5; x < 1.0; x += 0.02) q->addPoint({float(x), 0.05f, 0.45f});                         // the floor
+    // A 10 cm step two metres off.
+    for (double x = 0.0; x < 0.5; x += 0.02) q->addPoint({float(x), 2.05f, 0.55f});
+    for (double x = 0.5; x < 1.0; x += 0.02) q->addPoint({float(x), 2.05f, 0.45f});
+  }
+  EXPECT_FALSE(plain.obstacle(0.45, 0.05));
+  EXPECT_TRUE(g.obstacle(0.45, 0.05));    // the top's edge cell, beside the floor
+  EXPECT_FALSE(g.obstacle(0.25, 0.05));   // the top's inner cells have no floor beside them
+  EXPECT_FALSE(g.obstacle(0.55, 0.05));   // the floor is not raised
+  EXPECT_FALSE(g.obstacle(0.45, 2.05));   // 10 cm: within the wheels' step height
+  // 20 deg, one point per cell at alternating corners (the far ones of each pair).
+  ObstacleGrid s(on, bounds(-5, -5, 5, 5));
+  const double k = std::tan(20.0 * M_PI / 180.0);
+  for (int ix = 0; ix < 20; ++ix)
+    for (int iy = 0; iy < 20; ++iy) {
+      const double x = -2.0 + 0.1 * ix + ((ix + iy) % 2 ? 0.0 : 0.099), y = -2.0 + 0.1 * iy + ((ix + iy) % 2 ? 0.0 : 0.099);
+      s.addPoint({float(x), float(y), float(k * x)});
+    }
+  for (double x = -1.95; x < 0.0; x += 0.1)
+    for (double y = -1.95; y < 0.0; y += 0.1) EXPECT_FALSE(s.obstacle(x, y)) << x << "," << y;
+}
+
 TEST(ObstacleGrid, InsertKeepsTheBandAndRangeAroundTheRobot) {
   ObstacleGrid g(ObstacleGridParams{}, bounds(-50, -50, 50, 50));
   Scan s;

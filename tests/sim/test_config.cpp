@@ -153,8 +153,6 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_EQ(c.gain.z_minus, 0.75);
   EXPECT_EQ(c.gain.z_plus, 0.4);
   EXPECT_FALSE(c.gain.hits_occlude);
-  EXPECT_TRUE(c.safety.lean);
-  EXPECT_FALSE(Config{}.safety.lean);
   Config n;
   applyConfigFile(n, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
   for (const Config& f : {c, n}) {  // both files: the two recovery options
@@ -165,6 +163,20 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_FALSE(Config{}.planner.retry_when_unreachable);
   EXPECT_EQ(n.obstacle_grid.walls, "points");
   EXPECT_EQ(n.obstacle_grid.levels, 0.0);
+  EXPECT_EQ(n.obstacle_grid.raised, 0.0);
+  EXPECT_EQ(Config{}.obstacle_grid.raised, 0.0);
+  EXPECT_FALSE(Config{}.safety.lean);
+  // buildings.yaml: the two files' keys, and the two checks of their union.
+  Config b;
+  applyConfigFile(b, std::string(EXPLORE_SOURCE_DIR) + "/config/options/buildings.yaml");
+  Config both;
+  applyConfigFile(both, std::string(EXPLORE_SOURCE_DIR) + "/config/options/narrow-doors.yaml");
+  applyConfigFile(both, std::string(EXPLORE_SOURCE_DIR) + "/config/options/multi-level.yaml");
+  EXPECT_EQ(b.obstacle_grid.raised, 0.2);
+  EXPECT_TRUE(b.safety.lean);
+  both.obstacle_grid.raised = 0.2;
+  both.safety.lean = true;
+  EXPECT_EQ(configToYaml(b), configToYaml(both));
   EXPECT_TRUE(n.terrain.fine_steps);
   EXPECT_TRUE(n.planner.door_runs);
   EXPECT_FALSE(Config{}.terrain.fine_steps);
@@ -176,6 +188,7 @@ TEST(Config, OptionFilesLoad) {
       {"terrain:\n  hit_surfaces: maybe\n", "terrain.hit_surfaces"},
       {"planner:\n  door_runs: 2\n", "planner.door_runs"},
       {"safety:\n  lean: 0.4\n", "safety.lean"},
+      {"obstacle_grid:\n  raised: -0.2\n", "obstacle_grid.raised"},
       {"terrain:\n  fine_steps: yes please\n", "terrain.fine_steps"},
       {"terrain:\n  follow_unseen: maybe\n", "terrain.follow_unseen"},
       {"terrain:\n  follow_unseen_cars: perhaps\n", "terrain.follow_unseen_cars"},
