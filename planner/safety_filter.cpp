@@ -206,10 +206,10 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       // added up: a recovery reverse at 5 deg to a wall crept into it in a corridor run.)
       const double need =
           std::min(p_.clearance, std::max(now - p_.tolerance, std::min(now, p_.escape_min)));
-      // At most seven options, tried in order, and two creeps (fixed storage: this runs
+      // At most nine options, tried in order, and two creeps (fixed storage: this runs
       // every physics step).
-      std::array<VelocityCommand, 9> options;
-      std::array<double, 9> margin{};
+      std::array<VelocityCommand, 11> options;
+      std::array<double, 11> margin{};
       std::size_t n = 0;
       options[n++] = desired;
       if (std::abs(desired.forward) > 1e-6) {
@@ -226,6 +226,11 @@ VelocityCommand SafetyFilter::filter(const LocalView& view, const ObstacleGrid* 
       // and only driving on at the slight angle away from it makes room to turn.
       if (std::abs(desired.forward) > 1e-6 && std::abs(desired.yaw_rate) > 1e-6)
         options[n++] = {desired.forward, 0.0};
+      // gentle_turns: then the wanted speed with a quarter and an eighth of the turn.
+      if (p_.gentle_turns && std::abs(desired.forward) > 1e-6 && std::abs(desired.yaw_rate) > 1e-6) {
+        options[n++] = {desired.forward, 0.25 * desired.yaw_rate};
+        options[n++] = {desired.forward, 0.125 * desired.yaw_rate};
+      }
       out = VelocityCommand{};
       forced_stop = true;
       for (std::size_t i = 0; i < n; ++i) {

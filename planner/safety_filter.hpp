@@ -70,6 +70,13 @@ struct SafetyParams {
   // downhill while the top, 0.137 m out, touched it (Ada seed 3, a collision at
   // 1187.9 s). Off, runs on flat ground stay as they were to the bit.
   bool lean = false;
+  // Our option (off by default): after the options above, the wanted speed with a quarter
+  // and an eighth of the wanted turn. Why: from rest every offered turn is held for
+  // hold_s at the full yaw rate while the speed ramps up, a pivot of 0.2 rad whose tail
+  // swings 0.06 m sideways; 0.034 m from the decks' walkway parapet, heading 0.03 rad into
+  // it, every turn and straight on were refused and the robot stood (DSVP seed 1 with
+  // buildings.yaml, `stuck` at 165 s), where a turn of 0.05 rad aligns it.
+  bool gentle_turns = false;
 
   template <class V>
   void visit(V& v) {
@@ -85,6 +92,7 @@ struct SafetyParams {
     v("view_cell_extent", view_cell_extent);
     v("stop_turning", stop_turning);
     v("lean", lean);
+    v("gentle_turns", gentle_turns);
   }
 };
 

@@ -1,5 +1,5 @@
 # One file for issue 13's buildings: the narrow-doors and multi-level files together,
-# and the two checks their union needed (measured in the README, "Known limits"). Each
+# and the three settings their union needed (measured in the README, "Known limits"). Each
 # key is off by default (the Table I worlds run without them).
 #   tools/explore run --world office --detector ada --config config/options/buildings.yaml --out runs/office
 # From narrow-doors.yaml (0.8-0.9 m doors):
@@ -23,6 +23,8 @@ safety:
   stop_turning: true   # a forced stop brakes with the turn that keeps the largest gap, not straight
   lean: true           # the body leans with a slope: its top stands 0.137 m downhill at 20 deg
                        # (hillside, Ada seed 3, with both files: the top touched a trunk the footprint cleared)
+  gentle_turns: true   # a quarter and an eighth of a refused turn are offered too (decks, DSVP seed 1:
+                       # beside a parapet every full turn from rest, a pivot, swung the tail into it)
 planner:
   centre_shift: 0.4    # waypoints move to the middle of doors and corridors, turns where they fit
   turn_clearance: 0.53 # no turn in place nearer a wall than the safety layer allows (0.42 m + 0.1 m)

@@ -467,6 +467,46 @@ TEST(SafetyFilter, LeanRefusesDrivingPastATrunkTheTopWouldTouch) {
   EXPECT_GT(lean.stats().vetoed, 0);
 }
 
+// gentle_turns: 0.034 m beside a wall, heading 0.03 rad into it, at rest, asked to turn
+// away at 0.88 rad/s and 2 m/s (decks, DSVP seed 1 with buildings.yaml): held at the full
+// rate over hold_s the turn is a pivot whose tail swings into the wall, straight on comes
+// closer, so the layer stops; with the option a quarter of the turn goes, which aligns
+// the robot with the wall, and driven on it goes along the wall without touching it.
+TEST(SafetyFilter, GentleTurnsLetARobotBesideAWallTurnAwayFromIt) {
+  const LocalView view;
+  ObstacleGridParams gp = grid01();
+  gp.walls = "points";
+  ObstacleGrid g(gp, bounds());
+  for (double y = -3; y <= 6; y += 0.01)
+    for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({-0.4f, float(y), float(z)});
+  const double yaw = M_PI / 2 + 0.03;  // heading +y, 0.03 rad towards the wall at x = -0.4
+  const double cx = -0.4 + 0.034 + 0.3 * (std::abs(std::cos(yaw)) + std::abs(std::sin(yaw)));
+  SafetyParams sp;
+  sp.side_clearance = 0.03;
+  SafetyFilter plain(sp);
+  sp.gentle_turns = true;
+  SafetyFilter gentle(sp);
+  const VelocityCommand want{2.0, -0.88};  // right, away from the wall
+  const VelocityCommand stop = plain.filter(view, &g, at(cx, 0, yaw), want, 0.005);
+  EXPECT_EQ(stop.forward, 0.0);
+  EXPECT_EQ(stop.yaw_rate, 0.0);
+  const VelocityCommand out = gentle.filter(view, &g, at(cx, 0, yaw), want, 0.005);
+  EXPECT_EQ(out.forward, 2.0);
+  EXPECT_EQ(out.yaw_rate, -0.25 * 0.88);
+  // Driven with the option for 2 s: away from the wall, never touching it.
+  SafetyFilter f(sp);
+  Unicycle u;
+  u.pose = at(cx, 0, yaw);
+  double closest = 1e9;
+  for (int i = 0; i < 400; ++i) {
+    u.step(f.filter(view, &g, u.pose, want, 0.005), 0.005);
+    closest = std::min(closest, f.clearanceAt(view, &g, u.pose, 2.0));
+  }
+  EXPECT_GT(closest, 0.0);
+  EXPECT_GT(u.pose.position.y(), 2.0);
+  EXPECT_NEAR(u.pose.yaw, M_PI / 2, 0.01);
+}
+
 TEST(SafetyFilter, WithPointWallsAPostOffACornerReadsItsDistance) {
   // A thin post 0.2 m out on the diagonal from the body's front-left corner: 0.2 m off,
   // where the separating axes alone read 0.141 (0.2 / sqrt 2 along each).

@@ -166,6 +166,7 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_EQ(n.obstacle_grid.raised, 0.0);
   EXPECT_EQ(Config{}.obstacle_grid.raised, 0.0);
   EXPECT_FALSE(Config{}.safety.lean);
+  EXPECT_FALSE(Config{}.safety.gentle_turns);
   // buildings.yaml: the two files' keys, and the two checks of their union.
   Config b;
   applyConfigFile(b, std::string(EXPLORE_SOURCE_DIR) + "/config/options/buildings.yaml");
@@ -176,6 +177,7 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_TRUE(b.safety.lean);
   both.obstacle_grid.raised = 0.2;
   both.safety.lean = true;
+  both.safety.gentle_turns = true;
   EXPECT_EQ(configToYaml(b), configToYaml(both));
   EXPECT_TRUE(n.terrain.fine_steps);
   EXPECT_TRUE(n.planner.door_runs);
