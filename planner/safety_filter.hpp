@@ -68,7 +68,7 @@ struct SafetyParams {
   // the footprint alone. Why: on the hillside's 20 deg slope, driving across it with the
   // narrow-doors file's side_clearance of 0.03 m, the footprint kept 0.12 m from a trunk
   // downhill while the top, 0.137 m out, touched it (Ada seed 3, a collision at
-  // 1187.9 s). Off, runs on flat ground stay as they were to the bit.
+  // 1187.9 s). Off, runs are as they were to the bit.
   bool lean = false;
   // Our option (off by default): after the options above, the wanted speed with a quarter
   // and an eighth of the wanted turn. Why: from rest every offered turn is held for
