@@ -67,9 +67,12 @@ void ObstacleGrid::addPoint(const Eigen::Vector3f& p) {
     }
     if (c.zmax < c.zmin) level = ground_;  // the cell's first point
   }
+  const bool first = c.zmax < c.zmin;
   c.zmin = std::min(c.zmin, p.z());
   c.zmax = std::max(c.zmax, p.z());
-  if (!raised_.empty()) markRaised(ix, iy);
+  // A pair of cells is a step up at the first moment both hold points or never: later
+  // points only lower zmin and raise zmax. So a cell's first point is where to look.
+  if (first && !raised_.empty()) markRaised(ix, iy);
   if (!points_) return;
   // The point's place within the cell, rounded outwards to 1/255 of it.
   Rise& r = rises_[at(ix, iy)];

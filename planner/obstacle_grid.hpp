@@ -151,6 +151,7 @@ class ObstacleGrid {
   // ObstacleGridParams::raised: per cell, whether it was seen a step above a neighbour
   // (kept: points only add; cleared with the cell's points when another level's come).
   std::vector<std::uint8_t> raised_;
+  // Compares the cell, just given its first point, with its neighbours both ways.
   void markRaised(int ix, int iy);
 };
 
