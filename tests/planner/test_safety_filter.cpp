@@ -434,16 +434,14 @@ TEST(SafetyFilter, LeanChecksTheTiltedBodysTopOnASlope) {
   const double lean_m = 0.4 * std::sin(20.0 * M_PI / 180.0);
   for (const double face : {-0.42, 0.42}) {
     ObstacleGrid g(gp, bounds());
-    for (double y = -2; y <= 2; y += 0.01)
-      for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(face), float(y), float(z)});
+    wallX(g, face, -2, 2);
     EXPECT_NEAR(upright.clearanceAt(view, &g, robot, 3.0), 0.12, 0.002) << face;
     const double expect = face < 0 ? 0.12 - lean_m : 0.12;
     EXPECT_NEAR(lean.clearanceAt(view, &g, robot, 3.0), expect, 0.002) << face;
   }
   // Level, the lean is nothing.
   ObstacleGrid g(gp, bounds());
-  for (double y = -2; y <= 2; y += 0.01)
-    for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({float(-0.42), float(y), float(z)});
+  wallX(g, -0.42, -2, 2);
   EXPECT_EQ(lean.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0), upright.clearanceAt(view, &g, at(0, 0, M_PI / 2), 3.0));
 }
 
@@ -477,8 +475,7 @@ TEST(SafetyFilter, GentleTurnsLetARobotBesideAWallTurnAwayFromIt) {
   ObstacleGridParams gp = grid01();
   gp.walls = "points";
   ObstacleGrid g(gp, bounds());
-  for (double y = -3; y <= 6; y += 0.01)
-    for (double z = 0; z <= 1.0; z += 0.1) g.addPoint({-0.4f, float(y), float(z)});
+  wallX(g, -0.4, -3, 6);
   const double yaw = M_PI / 2 + 0.03;  // heading +y, 0.03 rad towards the wall at x = -0.4
   const double cx = -0.4 + 0.034 + 0.3 * (std::abs(std::cos(yaw)) + std::abs(std::sin(yaw)));
   SafetyParams sp;
