@@ -76,6 +76,7 @@ struct ExplorationPlanner::Impl {
   Eigen::Vector3d anchor = Eigen::Vector3d::Constant(kInf), start_pos = Eigen::Vector3d::Constant(kInf);
   double anchor_t = 0.0;
   bool moved = false, ever_reachable = false;
+  double highest_z = -kInf;  // highest robot point of the run (planner.climb_first)
 
   Impl(const PlannerParams& p, const FollowerParams& f)
       : pp(p),
@@ -371,6 +372,7 @@ struct ExplorationPlanner::Impl {
     if ((rp - anchor).head<2>().norm() >= pp.progress_distance) anchor = rp, anchor_t = time_s;
     if ((rp - start_pos).head<2>().norm() >= pp.progress_distance) moved = true;
     if (!ever_reachable) anchor_t = time_s;  // the clock runs from the first goal or reachable frontier
+    highest_z = std::max(highest_z, rp.z());
 
     // 1. Roadmap.
     RoadmapMergeParams mp;
@@ -461,11 +463,28 @@ struct ExplorationPlanner::Impl {
       auto utility = [&](int n) {
         return gain[static_cast<size_t>(n)] * std::exp(-pp.path_cost_weight * sp.dist[static_cast<size_t>(n)]);
       };
+      // planner.climb_first: a frontier's tier by its height against the highest point
+      // stood at: 2 more than climb_first above it, 1 within climb_first of it, 0 lower.
+      // Only the highest tier with an open reachable frontier is chosen from: tier 2 from
+      // the whole roadmap at once (climb), tier 1 local first, as tier 0 (the level
+      // stood on before the levels below). Off, every frontier is tier 0.
+      const auto tier = [&](int n) {
+        if (!(pp.climb_first > 0.0)) return 0;
+        const double z = graph.position(n).z();
+        return z > highest_z + pp.climb_first ? 2 : z > highest_z - pp.climb_first ? 1 : 0;
+      };
+      int top = 0;
+      if (pp.climb_first > 0.0 && choose && !st.empty() &&
+          std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return open(n) && tier(n) > 0; })) {
+        sp = dijkstra(graph, st);
+        for (int n : frontiers)
+          if (open(n) && !skipped(n, time_s) && reachable(n)) top = std::max(top, tier(n));
+      }
       auto best_of = [&](const auto& nodes) {
         int best = -1;
         double best_u = -1.0;
         for (int n : nodes) {
-          if (!open(n) || skipped(n, time_s) || !reachable(n)) continue;
+          if (!open(n) || skipped(n, time_s) || !reachable(n) || tier(n) < top) continue;
           const double u = utility(n);
           if (u > best_u) best_u = u, best = n;  // ties: the lowest node index
         }
@@ -478,7 +497,7 @@ struct ExplorationPlanner::Impl {
       auto best_fresh = [&] {
         std::vector<std::pair<double, int>> cand;  // (-stored utility, node)
         for (int n : frontiers)
-          if (open(n) && !skipped(n, time_s) && reachable(n)) cand.emplace_back(-utility(n), n);
+          if (open(n) && !skipped(n, time_s) && reachable(n) && tier(n) >= top) cand.emplace_back(-utility(n), n);
         std::sort(cand.begin(), cand.end());
         int best = -1;
         double best_u = 0.0;
@@ -495,10 +514,10 @@ struct ExplorationPlanner::Impl {
       const auto relocate = [&] {
         return fresh_gain && pp.relocation_gain == "fresh" ? best_fresh() : best_of(frontiers);
       };
-      int best = best_of(local);
+      int best = top == 2 ? best_of(frontiers) : best_of(local);
       // Relocation: the whole roadmap. Skipped while a relocation goal is still open
       // and reachable: remembered frontiers only ever lose gain, new ones are local.
-      const bool keep_relocating = goal_open && reachable(goal_node);
+      const bool keep_relocating = goal_open && reachable(goal_node) && tier(goal_node) >= top;
       // Between windows (no tree) nothing new is chosen unless goal_between_windows:
       // the current goal is kept, and once it is gone the next window chooses.
       const bool hold = keep_relocating || !choose;
@@ -529,7 +548,7 @@ struct ExplorationPlanner::Impl {
       stats.frontiers_remembered = remaining;
 
       int chosen = best;
-      if (goal_open && reachable(goal_node)) {
+      if (goal_open && reachable(goal_node) && tier(goal_node) >= top) {
         if (best < 0 || best == goal_node || !(utility(best) > pp.switch_ratio * utility(goal_node))) chosen = goal_node;
       }
       if (chosen != goal_node || !has_goal) {

@@ -116,6 +116,17 @@ struct PlannerParams {
   // stored stays the default.
   std::string relocation_gain = "stored";
   int fresh_gain_max = 32;
+  // m; 0 (default): off. Our option, for buildings of several levels: open frontier nodes
+  // more than climb_first above the highest point the robot has stood at (its node height)
+  // are chosen first, by utility among them and before the window's local ones; the
+  // robot relocates to them through the roadmap, and once it stands higher the rule
+  // looks higher. Why: logged in the garage (buildings.yaml, seed 1, 1800 s), both
+  // detectors kept local frontiers on deck 0 to the end (its parked cars' insides and
+  // the air beyond the parapets count as unknown) and so never relocated to the ramp's
+  // frontier nodes (z 1.8-2.5 m against deck 0's 1.1-1.45 m) left 8 m from the start.
+  // Neither source has it: DSVP leaves its local tree only when no local frontier is
+  // left (drrtp.cpp), as the default here does.
+  double climb_first = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -149,6 +160,7 @@ struct PlannerParams {
     v("goal_between_windows", goal_between_windows);
     v("relocation_gain", relocation_gain);
     v("fresh_gain_max", fresh_gain_max);
+    v("climb_first", climb_first);
   }
 };
 

@@ -384,6 +384,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   nonneg("planner.complete_time", c.planner.complete_time);
   nonneg("planner.frontier_check_range", c.planner.frontier_check_range);
   nonneg("planner.centre_shift", c.planner.centre_shift);
+  nonneg("planner.climb_first", c.planner.climb_first);
   positive("planner.centre_enough", c.planner.centre_enough);
   unit("safety.view_cell_extent", c.safety.view_cell_extent);
   positive("safety.side_clearance", c.safety.side_clearance);

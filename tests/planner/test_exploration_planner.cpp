@@ -139,6 +139,61 @@ TEST(ExplorationPlanner, RelocatesToARememberedFrontierWhenNoneIsLocal) {
   EXPECT_EQ(p.status(), PlannerStatus::Complete);
 }
 
+TEST(ExplorationPlanner, ClimbFirstGoesUpFirstAndFinishesTheLevelStoodAtBeforeTheOnesBelow) {
+  // A chain east on the floor (frontier at 4 m, gain 50: U = 18.4) and one west up a ramp
+  // (rising 0.25 m per metre to 1 m above the floor at 4 m, gain 5: U = 1.8).
+  WindowBuilder b;
+  const int root = b.add(0, 0, -1);
+  const int east = b.chain(root, 4, 0);
+  b.frontier(east, 50.0);
+  int prev = root;
+  for (int k = 1; k <= 4; ++k) {
+    prev = b.add(-k, 0, prev);
+    b.w.nodes[static_cast<size_t>(prev)].z() += 0.25 * k;
+  }
+  const int up = prev;
+  b.frontier(up, 5.0);
+  const Eigen::Vector3d up_pos = b.w.nodes[static_cast<size_t>(up)];
+  {
+    ExplorationPlanner p = makePlanner();  // off: utility alone
+    update(p, b.w, at(0, 0), 0.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+  }
+  PlannerParams pp;
+  pp.climb_first = 0.6;
+  ExplorationPlanner p(pp, FollowerParams{});
+  update(p, b.w, at(0, 0), 0.0);
+  ASSERT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - up_pos).norm(), 1e-9);  // 1 m above the robot's point: first
+  update(p, b.w, at(0, 0), 5.0);
+  EXPECT_LT((p.goal() - up_pos).norm(), 1e-9);  // kept
+
+  // Stood 0.8 m up the ramp (its frontier reached), a new frontier 1 m up (at -5.5 m,
+  // gain 5: U = 2.8) is within 0.6 m of the robot's point: the level stood at, chosen
+  // before the floor below (gain 50 at 7.2 m: U = 8.3), though it has less utility.
+  Pose half = at(-3.2, 0);
+  half.position.z() = 0.8;
+  WindowBuilder b2;
+  const int r2 = b2.add(-3.2, 0, -1);
+  b2.w.nodes[0].z() += 0.8;
+  const int e2 = b2.chain(r2, 0, 0);
+  const int floor_end = b2.chain(e2, 4, 0);
+  b2.frontier(floor_end, 50.0);
+  const int up2 = b2.add(-5.5, 0, r2);
+  b2.w.nodes[static_cast<size_t>(up2)].z() += 1.0;
+  b2.frontier(up2, 5.0);
+  update(p, b2.w, half, 10.0);
+  ASSERT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - b2.w.nodes[static_cast<size_t>(up2)]).norm(), 1e-9);
+  // That one explored (gain 0), the floor's frontier is next.
+  b2.w.frontiers.pop_back();
+  b2.w.gains[static_cast<size_t>(up2)] = 0.0;
+  update(p, b2.w, half, 15.0);
+  ASSERT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+}
+
 TEST(ExplorationPlanner, FreshRelocationGainsAreRecomputedBestFirst) {
   // Remembered frontiers west of the robot after it went east: A at -2 m (stored gain 50),
   // B at -8 m (30), C at -12 m (1). The map has since filled in at A (fresh gain 0);
