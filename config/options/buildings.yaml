@@ -1,5 +1,5 @@
 # One file for issue 13's buildings: the narrow-doors and multi-level files together,
-# and the three settings their union needed (measured in the README, "Known limits"). Each
+# and the four settings their union needed (measured in the README, "Known limits"). Each
 # key is off by default (the Table I worlds run without them).
 #   tools/explore run --world office --detector ada --config config/options/buildings.yaml --out runs/office
 # From narrow-doors.yaml (0.8-0.9 m doors):
@@ -31,5 +31,7 @@ planner:
   door_runs: true      # a refused edge through a door is replaced by a straight run along its axis
   recovery_flip: true  # a wedge recovery that got nowhere drives the other way next
   retry_when_unreachable: true  # abandoned goals are retried once no open frontier is reachable
+  climb_first: 0.6     # frontiers 0.6 m above the highest point stood at come first (garage, seed 1:
+                       # deck 0's cars and parapets kept local frontiers to the end, the ramp's never chosen)
 rrt:
   edge_check: view     # not DSVP's 0.5 m box over known free voxels (narrow-doors.yaml says why)

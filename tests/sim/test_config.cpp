@@ -167,6 +167,7 @@ TEST(Config, OptionFilesLoad) {
   EXPECT_EQ(Config{}.obstacle_grid.raised, 0.0);
   EXPECT_FALSE(Config{}.safety.lean);
   EXPECT_FALSE(Config{}.safety.gentle_turns);
+  EXPECT_EQ(Config{}.planner.climb_first, 0.0);
   // buildings.yaml: the two files' keys, and the two checks of their union.
   Config b;
   applyConfigFile(b, std::string(EXPLORE_SOURCE_DIR) + "/config/options/buildings.yaml");
@@ -178,6 +179,7 @@ TEST(Config, OptionFilesLoad) {
   both.obstacle_grid.raised = 0.2;
   both.safety.lean = true;
   both.safety.gentle_turns = true;
+  both.planner.climb_first = 0.6;
   EXPECT_EQ(configToYaml(b), configToYaml(both));
   EXPECT_TRUE(n.terrain.fine_steps);
   EXPECT_TRUE(n.planner.door_runs);
@@ -198,6 +200,7 @@ TEST(Config, OptionFilesLoad) {
       {"gain:\n  z_plus: 0\n", "gain.z_plus"},
       {"planner:\n  recovery_flip: sometimes\n", "planner.recovery_flip"},
       {"planner:\n  retry_when_unreachable: 1.5\n", "planner.retry_when_unreachable"},
+      {"planner:\n  climb_first: -0.6\n", "planner.climb_first"},
   };
   for (const auto& [yaml, key] : bad) {
     const std::string e = errorOf(yaml);

@@ -99,15 +99,20 @@ smoke_option_run(multi-level decks dsvp 3 300 3500 -DREACH_LEVEL=1)
 smoke_option_run(multi-level garage ada 5 650 20000 -DREACH_LEVEL=1)
 
 # The office with config/options/buildings.yaml (both files and the settings their union
-# needed), DSVP seed 1, 120 s: 783.8 m^3, 4 rooms, 0 collisions when measured; with
+# needed), DSVP seed 1, 120 s: 783.8 m^3, 4 rooms, 0 collisions when measured (the same
+# with planner.climb_first); with
 # obstacle_grid.raised 0 a corner hits a chair at 34.5 s (2 collisions). The floor is the
 # narrow-doors run's: above what 120 s reach without entering a room (583-630 m^3).
 smoke_option_run(buildings office dsvp 1 ${SMOKE_DURATION} 700)
-# The decks with the file, DSVP seed 1, 200 s: 2985.8 m^3, `timeout`; with
-# safety.gentle_turns false the robot stands beside the walkway's parapet and the run
-# ends `stuck` at 165 s (2816.1 m^3), which fails it. The floor: the defaults' 200 s
-# (2979.4 m^3) less a margin.
+# The decks with the file, DSVP seed 1, 200 s: 3127.1 m^3, `timeout` (2985.8 before
+# planner.climb_first); with safety.gentle_turns false the robot stands beside the
+# walkway's parapet and the run ends `stuck` at 165 s (2816.1 m^3), which fails it. The
+# floor: the defaults' 200 s (2979.4 m^3) less a margin.
 smoke_option_run(buildings decks dsvp 1 200 2900)
+# The garage with the file, DSVP seed 1, 120 s: the vehicle must reach deck 1 (at 29.4 s,
+# 8311.3 m^3 when measured); with planner.climb_first 0 it stays on deck 0 (7222.1 m^3),
+# which fails it. The floor: 70% of the run, as the worlds' smoke runs.
+smoke_option_run(buildings garage dsvp 1 ${SMOKE_DURATION} 5800 -DREACH_LEVEL=1)
 
 add_test(NAME smoke.cli
   COMMAND ${CMAKE_COMMAND}
