@@ -117,15 +117,18 @@ struct PlannerParams {
   std::string relocation_gain = "stored";
   int fresh_gain_max = 32;
   // m; 0 (default): off. Our option, for buildings of several levels: open frontier nodes
-  // more than climb_first above the highest point the robot has stood at (its node height)
-  // are chosen first, by utility among them and before the window's local ones; the
-  // robot relocates to them through the roadmap, and once it stands higher the rule
-  // looks higher. Why: logged in the garage (buildings.yaml, seed 1, 1800 s), both
-  // detectors kept local frontiers on deck 0 to the end (its parked cars' insides and
-  // the air beyond the parapets count as unknown) and so never relocated to the ramp's
-  // frontier nodes (z 1.8-2.5 m against deck 0's 1.1-1.45 m) left 8 m from the start.
-  // Neither source has it: DSVP leaves its local tree only when no local frontier is
-  // left (drrtp.cpp), as the default here does.
+  // more than climb_first above the robot's point (its node height) are chosen first, by
+  // utility among them from the whole roadmap (the robot relocates to them); then those
+  // within climb_first of its height (local first, as without the option); the lower
+  // ones only when neither is left. Up before level, level before down. Why: logged in
+  // the garage (buildings.yaml, seed 1, 1800 s), both detectors kept local frontiers on
+  // deck 0 to the end (its parked cars' insides and the air beyond the parapets count as
+  // unknown) and so never relocated to the ramp's frontier nodes (z 1.8-2.5 m against
+  // deck 0's 1.1-1.45 m) 8 m from the start. Measured against the highest point stood
+  // at instead of the robot's (README): a robot that had driven part way up ramp B and
+  // back no longer took the ramp's first nodes for a climb. Neither source has it: DSVP
+  // leaves its local tree only when no local frontier is left (drrtp.cpp), as the
+  // default here does.
   double climb_first = 0.0;
 
   template <class V>

@@ -139,9 +139,10 @@ TEST(ExplorationPlanner, RelocatesToARememberedFrontierWhenNoneIsLocal) {
   EXPECT_EQ(p.status(), PlannerStatus::Complete);
 }
 
-TEST(ExplorationPlanner, ClimbFirstGoesUpFirstAndFinishesTheLevelStoodAtBeforeTheOnesBelow) {
+TEST(ExplorationPlanner, ClimbFirstGoesUpFirstThenLevelThenDown) {
   // A chain east on the floor (frontier at 4 m, gain 50: U = 18.4) and one west up a ramp
-  // (rising 0.25 m per metre to 1 m above the floor at 4 m, gain 5: U = 1.8).
+  // (rising 0.25 m per metre to 1 m above the floor at 4 m, gain 5: U = 1.8). With
+  // climb_first 0.6 the tiers are by the robot's point (sensor height above its ground).
   WindowBuilder b;
   const int root = b.add(0, 0, -1);
   const int east = b.chain(root, 4, 0);
@@ -190,6 +191,19 @@ TEST(ExplorationPlanner, ClimbFirstGoesUpFirstAndFinishesTheLevelStoodAtBeforeTh
   b2.w.frontiers.pop_back();
   b2.w.gains[static_cast<size_t>(up2)] = 0.0;
   update(p, b2.w, half, 15.0);
+  ASSERT_TRUE(p.hasGoal());
+  EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+
+  // Back on the floor the tiers are the robot's again, not the highest point it stood
+  // at: a frontier 0.4 m up (gain 5 at 2 m: U = 3.0) and the floor's (gain 50 at 4 m:
+  // U = 18.4) are both level with it, and utility decides.
+  WindowBuilder b3;
+  const int r3 = b3.add(0, 0, -1);
+  b3.frontier(b3.chain(r3, 4, 0), 50.0);
+  const int low = b3.add(0, 2, r3);
+  b3.w.nodes[static_cast<size_t>(low)].z() += 0.4;
+  b3.frontier(low, 5.0);
+  update(p, b3.w, at(0, 0), 20.0);
   ASSERT_TRUE(p.hasGoal());
   EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
 }
