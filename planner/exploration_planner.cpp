@@ -76,6 +76,7 @@ struct ExplorationPlanner::Impl {
   Eigen::Vector3d anchor = Eigen::Vector3d::Constant(kInf), start_pos = Eigen::Vector3d::Constant(kInf);
   double anchor_t = 0.0;
   bool moved = false, ever_reachable = false;
+  double highest_z = -kInf;  // highest robot point of the run (planner.climb_from "highest")
 
   Impl(const PlannerParams& p, const FollowerParams& f)
       : pp(p),
@@ -371,6 +372,8 @@ struct ExplorationPlanner::Impl {
     if ((rp - anchor).head<2>().norm() >= pp.progress_distance) anchor = rp, anchor_t = time_s;
     if ((rp - start_pos).head<2>().norm() >= pp.progress_distance) moved = true;
     if (!ever_reachable) anchor_t = time_s;  // the clock runs from the first goal or reachable frontier
+    highest_z = std::max(highest_z, rp.z());
+    const double climb_ref = pp.climb_from == "robot" ? rp.z() : highest_z;
 
     // 1. Roadmap.
     RoadmapMergeParams mp;
@@ -461,7 +464,7 @@ struct ExplorationPlanner::Impl {
       auto utility = [&](int n) {
         return gain[static_cast<size_t>(n)] * std::exp(-pp.path_cost_weight * sp.dist[static_cast<size_t>(n)]);
       };
-      // planner.climb_first: a frontier's tier by its height against the robot's point:
+      // planner.climb_first: a frontier's tier by its height against climb_ref (climb_from):
       // 2 more than climb_first above it, 1 within climb_first of it, 0 lower. Only the
       // highest tier with an open reachable frontier is chosen from: tier 2 from the
       // whole roadmap at once (climb), tier 1 local first, as tier 0 (the level stood on
@@ -469,7 +472,7 @@ struct ExplorationPlanner::Impl {
       const auto tier = [&](int n) {
         if (!(pp.climb_first > 0.0)) return 0;
         const double z = graph.position(n).z();
-        return z > rp.z() + pp.climb_first ? 2 : z > rp.z() - pp.climb_first ? 1 : 0;
+        return z > climb_ref + pp.climb_first ? 2 : z > climb_ref - pp.climb_first ? 1 : 0;
       };
       int top = 0;
       if (pp.climb_first > 0.0 && choose && !st.empty() &&

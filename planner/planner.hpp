@@ -117,19 +117,24 @@ struct PlannerParams {
   std::string relocation_gain = "stored";
   int fresh_gain_max = 32;
   // m; 0 (default): off. Our option, for buildings of several levels: open frontier nodes
-  // more than climb_first above the robot's point (its node height) are chosen first, by
+  // more than climb_first above the reference height (climb_from) are chosen first, by
   // utility among them from the whole roadmap (the robot relocates to them); then those
-  // within climb_first of its height (local first, as without the option); the lower
-  // ones only when neither is left. Up before level, level before down. Why: logged in
-  // the garage (buildings.yaml, seed 1, 1800 s), both detectors kept local frontiers on
-  // deck 0 to the end (its parked cars' insides and the air beyond the parapets count as
-  // unknown) and so never relocated to the ramp's frontier nodes (z 1.8-2.5 m against
-  // deck 0's 1.1-1.45 m) 8 m from the start. Measured against the highest point stood
-  // at instead of the robot's (README): a robot that had driven part way up ramp B and
-  // back no longer took the ramp's first nodes for a climb. Neither source has it: DSVP
-  // leaves its local tree only when no local frontier is left (drrtp.cpp), as the
-  // default here does.
+  // within climb_first of it (local first, as without the option); the lower ones only
+  // when neither is left. Up before level, level before down. Why: logged in the garage
+  // (buildings.yaml, seed 1, 1800 s), both detectors kept local frontiers on deck 0 to
+  // the end (its parked cars' insides and the air beyond the parapets count as unknown)
+  // and so never relocated to the ramp's frontier nodes (z 1.8-2.5 m against deck 0's
+  // 1.1-1.45 m) 8 m from the start. Neither source has it: DSVP leaves its local tree
+  // only when no local frontier is left (drrtp.cpp), as the default here does.
   double climb_first = 0.0;
+  // The reference height of climb_first. "highest": the highest point the robot's node
+  // height reached in the run (a level once reached stays the level until the ones above
+  // are done). "robot": the robot's node height now. Measured (README, "Known limits"):
+  // "robot" took the garage's robots to deck 2 in 5 of 6 runs (2 with "highest"), where
+  // a robot that had driven part way up ramp B and back took the ramp's first nodes for
+  // its level; in the decks it reached deck 2 in 3 of 6 (5 of 6), one robot grazed a
+  // curb's end at 1.8 m/s and flipped, and one ended stuck.
+  std::string climb_from = "highest";
 
   template <class V>
   void visit(V& v) {
@@ -164,6 +169,7 @@ struct PlannerParams {
     v("relocation_gain", relocation_gain);
     v("fresh_gain_max", fresh_gain_max);
     v("climb_first", climb_first);
+    v("climb_from", climb_from);
   }
 };
 

@@ -357,6 +357,7 @@ void validateConfig(const Config& c, const std::string& origin) {
   oneOf("episode.window_cadence", c.episode.window_cadence, {"goal", "period"});
   oneOf("planner.frontier_check", c.planner.frontier_check, {"turn", "body"});
   oneOf("planner.relocation_gain", c.planner.relocation_gain, {"stored", "fresh"});
+  oneOf("planner.climb_from", c.planner.climb_from, {"highest", "robot"});
   oneOf("obstacle_grid.walls", c.obstacle_grid.walls, {"cell", "points"});
   positive("rrt.loop_count_factor", c.rrt.loop_count_factor);
   nonneg("rrt.edge_box_x", c.rrt.edge_box_x);

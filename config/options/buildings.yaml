@@ -33,5 +33,6 @@ planner:
   retry_when_unreachable: true  # abandoned goals are retried once no open frontier is reachable
   climb_first: 0.6     # frontiers 0.6 m above the highest point stood at come first (garage, seed 1:
                        # deck 0's cars and parapets kept local frontiers to the end, the ramp's never chosen)
+  climb_from: highest  # above the highest point of the run, not the robot's now (README measures both)
 rrt:
   edge_check: view     # not DSVP's 0.5 m box over known free voxels (narrow-doors.yaml says why)

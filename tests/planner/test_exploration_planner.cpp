@@ -142,7 +142,8 @@ TEST(ExplorationPlanner, RelocatesToARememberedFrontierWhenNoneIsLocal) {
 TEST(ExplorationPlanner, ClimbFirstGoesUpFirstThenLevelThenDown) {
   // A chain east on the floor (frontier at 4 m, gain 50: U = 18.4) and one west up a ramp
   // (rising 0.25 m per metre to 1 m above the floor at 4 m, gain 5: U = 1.8). With
-  // climb_first 0.6 the tiers are by the robot's point (sensor height above its ground).
+  // climb_first 0.6 the tiers are by the robot's point (sensor height above its ground),
+  // now or the highest of the run (climb_from).
   WindowBuilder b;
   const int root = b.add(0, 0, -1);
   const int east = b.chain(root, 4, 0);
@@ -161,51 +162,57 @@ TEST(ExplorationPlanner, ClimbFirstGoesUpFirstThenLevelThenDown) {
     ASSERT_TRUE(p.hasGoal());
     EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
   }
-  PlannerParams pp;
-  pp.climb_first = 0.6;
-  ExplorationPlanner p(pp, FollowerParams{});
-  update(p, b.w, at(0, 0), 0.0);
-  ASSERT_TRUE(p.hasGoal());
-  EXPECT_LT((p.goal() - up_pos).norm(), 1e-9);  // 1 m above the robot's point: first
-  update(p, b.w, at(0, 0), 5.0);
-  EXPECT_LT((p.goal() - up_pos).norm(), 1e-9);  // kept
+  for (const std::string from : {"highest", "robot"}) {
+    SCOPED_TRACE(from);
+    PlannerParams pp;
+    pp.climb_first = 0.6;
+    pp.climb_from = from;
+    ExplorationPlanner p(pp, FollowerParams{});
+    update(p, b.w, at(0, 0), 0.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - up_pos).norm(), 1e-9);  // 1 m above the robot's point: first
+    update(p, b.w, at(0, 0), 5.0);
+    EXPECT_LT((p.goal() - up_pos).norm(), 1e-9);  // kept
 
-  // Stood 0.8 m up the ramp (its frontier reached), a new frontier 1 m up (at -5.5 m,
-  // gain 5: U = 2.8) is within 0.6 m of the robot's point: the level stood at, chosen
-  // before the floor below (gain 50 at 7.2 m: U = 8.3), though it has less utility.
-  Pose half = at(-3.2, 0);
-  half.position.z() = 0.8;
-  WindowBuilder b2;
-  const int r2 = b2.add(-3.2, 0, -1);
-  b2.w.nodes[0].z() += 0.8;
-  const int e2 = b2.chain(r2, 0, 0);
-  const int floor_end = b2.chain(e2, 4, 0);
-  b2.frontier(floor_end, 50.0);
-  const int up2 = b2.add(-5.5, 0, r2);
-  b2.w.nodes[static_cast<size_t>(up2)].z() += 1.0;
-  b2.frontier(up2, 5.0);
-  update(p, b2.w, half, 10.0);
-  ASSERT_TRUE(p.hasGoal());
-  EXPECT_LT((p.goal() - b2.w.nodes[static_cast<size_t>(up2)]).norm(), 1e-9);
-  // That one explored (gain 0), the floor's frontier is next.
-  b2.w.frontiers.pop_back();
-  b2.w.gains[static_cast<size_t>(up2)] = 0.0;
-  update(p, b2.w, half, 15.0);
-  ASSERT_TRUE(p.hasGoal());
-  EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+    // Stood 0.8 m up the ramp (its frontier reached), a new frontier 1 m up (at -5.5 m,
+    // gain 5: U = 2.8) is within 0.6 m of the robot's point: the level stood at, chosen
+    // before the floor below (gain 50 at 7.2 m: U = 8.3), though it has less utility.
+    Pose half = at(-3.2, 0);
+    half.position.z() = 0.8;
+    WindowBuilder b2;
+    const int r2 = b2.add(-3.2, 0, -1);
+    b2.w.nodes[0].z() += 0.8;
+    const int e2 = b2.chain(r2, 0, 0);
+    const int floor_end = b2.chain(e2, 4, 0);
+    b2.frontier(floor_end, 50.0);
+    const int up2 = b2.add(-5.5, 0, r2);
+    b2.w.nodes[static_cast<size_t>(up2)].z() += 1.0;
+    b2.frontier(up2, 5.0);
+    update(p, b2.w, half, 10.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - b2.w.nodes[static_cast<size_t>(up2)]).norm(), 1e-9);
+    // That one explored (gain 0), the floor's frontier is next.
+    b2.w.frontiers.pop_back();
+    b2.w.gains[static_cast<size_t>(up2)] = 0.0;
+    update(p, b2.w, half, 15.0);
+    ASSERT_TRUE(p.hasGoal());
+    EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
 
-  // Back on the floor the tiers are the robot's again, not the highest point it stood
-  // at: a frontier 0.4 m up (gain 5 at 2 m: U = 3.0) and the floor's (gain 50 at 4 m:
-  // U = 18.4) are both level with it, and utility decides.
-  WindowBuilder b3;
-  const int r3 = b3.add(0, 0, -1);
-  b3.frontier(b3.chain(r3, 4, 0), 50.0);
-  const int low = b3.add(0, 2, r3);
-  b3.w.nodes[static_cast<size_t>(low)].z() += 0.4;
-  b3.frontier(low, 5.0);
-  update(p, b3.w, at(0, 0), 20.0);
-  ASSERT_TRUE(p.hasGoal());
-  EXPECT_LT((p.goal() - node(4, 0)).norm(), 1e-9);
+    // Back on the floor, a frontier 0.4 m up (gain 5 at 2 m: U = 3.0) and the floor's
+    // (gain 50 at 4 m: U = 18.4, the goal). "robot": both are level with the robot, and
+    // the goal stays. "highest": the level is still the one 0.8 m up, within 0.6 m of
+    // the frontier 0.4 m up and not of the floor: that frontier comes first.
+    WindowBuilder b3;
+    const int r3 = b3.add(0, 0, -1);
+    b3.frontier(b3.chain(r3, 4, 0), 50.0);
+    const int low = b3.add(0, 2, r3);
+    b3.w.nodes[static_cast<size_t>(low)].z() += 0.4;
+    b3.frontier(low, 5.0);
+    update(p, b3.w, at(0, 0), 20.0);
+    ASSERT_TRUE(p.hasGoal());
+    const Eigen::Vector3d expect = from == "robot" ? node(4, 0) : b3.w.nodes[static_cast<size_t>(low)];
+    EXPECT_LT((p.goal() - expect).norm(), 1e-9);
+  }
 }
 
 TEST(ExplorationPlanner, FreshRelocationGainsAreRecomputedBestFirst) {

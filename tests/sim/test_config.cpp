@@ -201,6 +201,7 @@ TEST(Config, OptionFilesLoad) {
       {"planner:\n  recovery_flip: sometimes\n", "planner.recovery_flip"},
       {"planner:\n  retry_when_unreachable: 1.5\n", "planner.retry_when_unreachable"},
       {"planner:\n  climb_first: -0.6\n", "planner.climb_first"},
+      {"planner:\n  climb_from: lowest\n", "planner.climb_from"},
   };
   for (const auto& [yaml, key] : bad) {
     const std::string e = errorOf(yaml);
