@@ -33,6 +33,11 @@ constexpr double kTiltDamping = 0.9;       // per step: roll/pitch rates decay, 
 constexpr double kStallCommand = 0.5;      // m/s: only commands above this can stall
 constexpr double kStallFraction = 0.1;     // actual/commanded speed below this = stalled
 constexpr double kMeshMargin = 0.005;      // m: small margin on the world's triangles
+// A wheel contact whose face normal is this far from vertical (|n.z| below; as
+// obstacle_normal_z's default) and whose edge-to-centre direction rises at least
+// kEdgeNormalZ (the edge 0.3 r or more below the wheel's centre) is an edge the wheel rolls on.
+constexpr double kSteepNormalZ = 0.5;
+constexpr double kEdgeNormalZ = 0.3;
 
 btVector3 toBt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
@@ -47,6 +52,34 @@ bool adjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* w0
   // Only acts when the first wrapper is a mesh triangle; try both orders.
   btAdjustInternalEdgeContacts(cp, w1, w0, part1, index1);
   btAdjustInternalEdgeContacts(cp, w0, w1, part0, index0);
+  // A wheel (sphere) on a real edge below its centre, a curb's or a step's: the snap
+  // above leaves the face's normal, level on the curb's front, and the solver then pushes
+  // the wheel straight back while the drive pushes it on, an impulse below the centre of
+  // mass that pitched the body nose-down (a wheel grazing a curb's end at 2 m/s flipped
+  // it). The true normal of a sphere's contact is from the contact to its centre.
+  const bool a_is_wheel = w0->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
+  const bool b_is_wheel = w1->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
+  if (a_is_wheel == b_is_wheel) return true;
+  const btCollisionObjectWrapper* wheel = a_is_wheel ? w0 : w1;
+  const btVector3 centre = wheel->getWorldTransform().getOrigin();
+  const btVector3 on_mesh = a_is_wheel ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA();
+  btVector3 g = centre - on_mesh;  // mesh to wheel centre
+  const btScalar len = g.length();
+  if (len < btScalar(1e-6)) return true;
+  g /= len;
+  const btVector3 n_mesh_to_wheel = a_is_wheel ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
+  // Only where the face is steep (a wall's or a curb's side) and the edge lies well below
+  // the centre; on the ground and on walls beside the wheel nothing changes.
+  if (std::abs(n_mesh_to_wheel.z()) >= btScalar(kSteepNormalZ) || g.z() < btScalar(kEdgeNormalZ)) return true;
+  const btScalar r = static_cast<const btSphereShape*>(wheel->getCollisionShape())->getRadius();
+  cp.m_distance1 = len - r;
+  if (a_is_wheel) {
+    cp.m_normalWorldOnB = g;
+    cp.m_positionWorldOnA = centre - g * r;
+  } else {
+    cp.m_normalWorldOnB = -g;
+    cp.m_positionWorldOnB = centre - g * r;
+  }
   return true;
 }
 

@@ -264,6 +264,32 @@ TEST(Vehicle, DrivesOverAFiveCentimetreCurbSlowlyAndAtAnAngle) {
   }
 }
 
+TEST(Vehicle, AWheelGrazingACurbsEndAtSpeedNeitherTipsNorCounts) {
+  // The end of a 5 cm curb (0.3 m deep, ending at y = 0) and the vehicle driving past it
+  // with its left wheels over the end by 2-8 cm (the wheels' spheres, r 0.1 m, centred
+  // 0.2 m from the body's axis). Before the wheels' edge normals (decks, DSVP seed 2 with
+  // the buildings file), 2-4 cm at 1.8-2 m/s rolled it over and 8 cm pitched it 17-33 deg.
+  TriangleMesh m = flatFloor();
+  addBox(m, {4.0f, -5, 0}, {4.3f, 0.0f, 0.05f});
+  for (const double offset : {0.22, 0.24, 0.26, 0.28}) {
+    for (const double speed : {1.0, 1.8, 2.0}) {
+      Pose start;
+      start.position = {0, offset, 0};
+      Vehicle v(m, start, VehicleParams{});
+      settle(v);
+      v.setCommand(speed, 0.0);
+      double tilt = 0;
+      for (int i = 0; i < 1200; ++i) {
+        v.step();
+        tilt = std::max({tilt, std::abs(v.pose().pitch), std::abs(v.pose().roll)});
+      }
+      EXPECT_GT(v.pose().position.x(), 5.0) << offset << " " << speed;  // past the curb
+      EXPECT_LT(tilt, 10 * kDeg) << offset << " " << speed;
+      EXPECT_EQ(v.collisions(), 0) << offset << " " << speed;
+    }
+  }
+}
+
 TEST(Vehicle, AFifteenCentimetreStepStopsTheVehicleAndCounts) {
   // A step of 0.15 m (above step_height, below the chassis bottom of 0.15 m): the
   // wheels are stopped by a face higher than the step height.
