@@ -87,9 +87,10 @@ endforeach()
 
 # The decks with config/options/multi-level.yaml, 300 s: the vehicle must reach deck 1
 # (Ada seed 2 at 202.8 s, DSVP seed 3 at 244.2 s when measured, with the file's
-# follow_unseen without its car rule, and z_minus). The floor lies between what 300 s
-# explore without leaving deck 0 (2967.5 / 2988.9 m^3 at the defaults, seed 1; 2959.0
-# with an earlier file, DSVP seed 2) and these runs (4421.0 / 4432.3 m^3).
+# follow_unseen without its car rule, and z_minus; DSVP at 244.6 s with the wheels' edge
+# normals). The floor lies between what 300 s explore without leaving deck 0 (2967.5 /
+# 2988.9 m^3 at the defaults, seed 1; 2959.0 with an earlier file, DSVP seed 2) and these
+# runs (4421.0 / 4432.3 m^3; DSVP 4353.4 with the edge normals).
 smoke_option_run(multi-level decks ada 2 300 3500 -DREACH_LEVEL=1)
 smoke_option_run(multi-level decks dsvp 3 300 3500 -DREACH_LEVEL=1)
 # The garage with the file, Ada seed 5, 650 s: the vehicle must reach deck 1 (at 588.8 s
