@@ -456,14 +456,6 @@ struct ExplorationPlanner::Impl {
         if (open(n) && !skipped(n, time_s)) targets.push_back(n);
       stats.local_frontiers = static_cast<long>(targets.size());
       if (goal_open) targets.push_back(goal_node);
-      ShortestPaths sp;
-      if (!targets.empty() && !st.empty()) sp = dijkstra(graph, st, targets);
-      auto reachable = [&](int n) {
-        return static_cast<size_t>(n) < sp.dist.size() && sp.dist[static_cast<size_t>(n)] < kInf;
-      };
-      auto utility = [&](int n) {
-        return gain[static_cast<size_t>(n)] * std::exp(-pp.path_cost_weight * sp.dist[static_cast<size_t>(n)]);
-      };
       // planner.climb_first: a frontier's tier by its height against climb_ref (climb_from):
       // 2 more than climb_first above it, 1 within climb_first of it, 0 lower. Only the
       // highest tier with an open reachable frontier is chosen from: tier 2 from the
@@ -474,13 +466,25 @@ struct ExplorationPlanner::Impl {
         const double z = graph.position(n).z();
         return z > climb_ref + pp.climb_first ? 2 : z > climb_ref - pp.climb_first ? 1 : 0;
       };
-      int top = 0;
-      if (pp.climb_first > 0.0 && choose && !st.empty() &&
-          std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return open(n) && tier(n) > 0; })) {
+      // The tiers need every frontier's reachability: then the search covers the whole
+      // roadmap at once (the local one's distances are the same, only settled sooner).
+      const bool whole = pp.climb_first > 0.0 && choose && !st.empty() &&
+                         std::any_of(frontiers.begin(), frontiers.end(), [&](int n) { return open(n) && tier(n) > 0; });
+      ShortestPaths sp;
+      if (whole)
         sp = dijkstra(graph, st);
+      else if (!targets.empty() && !st.empty())
+        sp = dijkstra(graph, st, targets);
+      auto reachable = [&](int n) {
+        return static_cast<size_t>(n) < sp.dist.size() && sp.dist[static_cast<size_t>(n)] < kInf;
+      };
+      auto utility = [&](int n) {
+        return gain[static_cast<size_t>(n)] * std::exp(-pp.path_cost_weight * sp.dist[static_cast<size_t>(n)]);
+      };
+      int top = 0;
+      if (whole)
         for (int n : frontiers)
           if (open(n) && !skipped(n, time_s) && reachable(n)) top = std::max(top, tier(n));
-      }
       auto best_of = [&](const auto& nodes) {
         int best = -1;
         double best_u = -1.0;
@@ -523,7 +527,7 @@ struct ExplorationPlanner::Impl {
       // the current goal is kept, and once it is gone the next window chooses.
       const bool hold = keep_relocating || !choose;
       if (best < 0 && !hold && !st.empty() && !frontiers.empty()) {
-        sp = dijkstra(graph, st);
+        if (!whole) sp = dijkstra(graph, st);
         best = relocate();
       }
       remaining = countOpen();
