@@ -38,6 +38,8 @@ constexpr double kMeshMargin = 0.005;      // m: small margin on the world's tri
 // kEdgeNormalZ (the edge 0.3 r or more below the wheel's centre) is an edge the wheel rolls on.
 constexpr double kSteepNormalZ = 0.5;
 constexpr double kEdgeNormalZ = 0.3;
+// A contact normal this close to vertical is the ground under a wheel, not an edge.
+constexpr double kLevelNormalZ = 0.95;
 
 btVector3 toBt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
@@ -131,6 +133,7 @@ struct Vehicle::Impl {
   };
   std::vector<Contact> obstacle_contacts;
   std::vector<Contact> step_contacts;  // wheels on the edge of a curb or step they can climb
+  std::vector<Contact> touch_contacts;  // every contact touching, whatever its kind
 
   // Collision events.
   long collisions = 0;
@@ -139,6 +142,9 @@ struct Vehicle::Impl {
   double stall_time = 0.0;
 
   void classifyContacts();
+  // Does every touching contact lie on one side of the centre of mass `com` along the
+  // body's lateral axis `lateral`, beyond a quarter of the wheels' offset from it?
+  bool heldOnOneSide(const Eigen::Vector3d& com, const Eigen::Vector3d& lateral) const;
   // Centre (world) of the wheel nearest to point p.
   Eigen::Vector3d wheelCentre(const Eigen::Vector3d& p) const;
   // A steep contact of the wheel centred at c at point p: does the world's face there
@@ -180,10 +186,23 @@ bool Vehicle::Impl::faceAboveStep(const Eigen::Vector3d& centre, const Eigen::Ve
   return hit.hasHit();
 }
 
+bool Vehicle::Impl::heldOnOneSide(const Eigen::Vector3d& com, const Eigen::Vector3d& lateral) const {
+  if (touch_contacts.empty()) return false;
+  const double margin = 0.25 * (p.width / 2 - wheel_r);
+  double lo = 1e300, hi = -1e300;
+  for (const Contact& c : touch_contacts) {
+    const double l = (c.p - com).dot(lateral);
+    lo = std::min(lo, l);
+    hi = std::max(hi, l);
+  }
+  return lo > margin || hi < -margin;
+}
+
 void Vehicle::Impl::classifyContacts() {
   grounded = obstacle = touching = false;
   obstacle_contacts.clear();
   step_contacts.clear();
+  touch_contacts.clear();
   const btTransform& T = body->getWorldTransform();
   const Eigen::Vector3d up = toEigen(T.getBasis().getColumn(2));
   const Eigen::Vector3d origin = toEigen(T.getOrigin()) - up * com_h;  // ground contact
@@ -198,8 +217,9 @@ void Vehicle::Impl::classifyContacts() {
       touching = true;
       // The normal on B points towards A.
       const Eigen::Vector3d n = toEigen(pt.m_normalWorldOnB) * (body_is_a ? 1.0 : -1.0);
+      const Eigen::Vector3d at = toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+      touch_contacts.push_back({n, at});
       if (std::abs(n.z()) < p.obstacle_normal_z) {
-        const Eigen::Vector3d at = toEigen(body_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
         // Below the chassis only the wheels reach; a wheel on a curb's edge climbs it.
         if ((at - origin).dot(up) < chassis_bottom - 0.01) {
           const Eigen::Vector3d c = wheelCentre(at);
@@ -381,6 +401,22 @@ void Vehicle::step() {
       n.normalize();
       const double into = v_new.dot(n) + s.cmd_yaw_rate * up.cross(c.p - com).dot(n);
       if (into < 0) v_new -= into * n;
+    }
+    // Held on one side only (every contact left of the centre of mass, or every one
+    // right of it: the far wheels are in the air), the drive does not push into that
+    // side's edges. Its push is kinematic, of any force; a real drive's is bounded by
+    // the traction of the wheels on the ground, which the far ones no longer have.
+    // Left in, the push at a kerb's edge below the centre of mass tripped the body
+    // about that edge: driving along a 5 cm kerb at 2 m/s, 5 deg towards it, it rode
+    // the edge rolled 24 deg (and hit the walls beside the decks' walkways).
+    if (s.heldOnOneSide(com, toEigen(basis.getColumn(1)))) {
+      for (const Impl::Contact& c : s.touch_contacts) {
+        Eigen::Vector3d n(c.n.x(), c.n.y(), 0.0);  // level part of the normal
+        if (c.n.z() > kLevelNormalZ || n.norm() < 1e-6) continue;  // the ground under a wheel
+        n.normalize();
+        const double into = v_new.dot(n);
+        if (into < 0) v_new -= into * n;
+      }
     }
     // A wheel on a curb's edge rolls up over it: the motion into the edge (along the
     // edge-to-centre direction) is turned along it, up and on. Left to the solver, the

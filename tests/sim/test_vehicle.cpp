@@ -290,6 +290,35 @@ TEST(Vehicle, AWheelGrazingACurbsEndAtSpeedNeitherTipsNorCounts) {
   }
 }
 
+TEST(Vehicle, DrivingAlongAKerbAngledTowardsItNeverRidesItsEdge) {
+  // A 5 cm kerb along x (its face at y = 0.5), the vehicle beside it, heading 3-7 deg
+  // towards it. Before the one-sided hold (decks, DSVP seed 1 with the buildings file),
+  // 5 deg at 1.5-2 m/s tripped the body about the kerb's edge: rolled 24 deg, it rode the
+  // edge with its far wheels in the air. Either climbing the kerb or staying beside it is
+  // driving; the body stays level within the kerb's own tilt (7 deg).
+  TriangleMesh m = flatFloor();
+  addBox(m, {-20.0f, 0.5f, 0}, {20.0f, 3.0f, 0.05f});
+  for (const double y0 : {0.12, 0.16, 0.18}) {
+    for (const double yaw_deg : {3.0, 5.0, 7.0}) {
+      for (const double speed : {1.5, 2.0}) {
+        Pose start;
+        start.position = {0, y0, 0};
+        start.yaw = yaw_deg * kDeg;
+        Vehicle v(m, start, VehicleParams{});
+        settle(v);
+        v.setCommand(speed, 0.0);
+        double tilt = 0;
+        for (int i = 0; i < 1000; ++i) {
+          v.step();
+          tilt = std::max({tilt, std::abs(v.pose().pitch), std::abs(v.pose().roll)});
+        }
+        EXPECT_LT(tilt, 10 * kDeg) << y0 << " " << yaw_deg << " " << speed;
+        EXPECT_EQ(v.collisions(), 0) << y0 << " " << yaw_deg << " " << speed;
+      }
+    }
+  }
+}
+
 TEST(Vehicle, AFifteenCentimetreStepStopsTheVehicleAndCounts) {
   // A step of 0.15 m (above step_height, below the chassis bottom of 0.15 m): the
   // wheels are stopped by a face higher than the step height.
