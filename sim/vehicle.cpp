@@ -38,8 +38,6 @@ constexpr double kMeshMargin = 0.005;      // m: small margin on the world's tri
 // kEdgeNormalZ (the edge 0.3 r or more below the wheel's centre) is an edge the wheel rolls on.
 constexpr double kSteepNormalZ = 0.5;
 constexpr double kEdgeNormalZ = 0.3;
-// A contact normal this close to vertical is the ground under a wheel, not an edge.
-constexpr double kLevelNormalZ = 0.95;
 
 btVector3 toBt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
@@ -410,9 +408,10 @@ void Vehicle::step() {
     // about that edge: driving along a 5 cm kerb at 2 m/s, 5 deg towards it, it rode
     // the edge rolled 24 deg (and hit the walls beside the decks' walkways).
     if (s.heldOnOneSide(com, toEigen(basis.getColumn(1)))) {
+      const double ground_z = std::cos(p.max_slope_deg * M_PI / 180.0);  // a slope it can hold: ground
       for (const Impl::Contact& c : s.touch_contacts) {
         Eigen::Vector3d n(c.n.x(), c.n.y(), 0.0);  // level part of the normal
-        if (c.n.z() > kLevelNormalZ || n.norm() < 1e-6) continue;  // the ground under a wheel
+        if (c.n.z() >= ground_z || n.norm() < 1e-6) continue;
         n.normalize();
         const double into = v_new.dot(n);
         if (into < 0) v_new -= into * n;
