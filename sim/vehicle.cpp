@@ -406,13 +406,20 @@ void Vehicle::step() {
     // the traction of the wheels on the ground, which the far ones no longer have.
     // Left in, the push at a kerb's edge below the centre of mass tripped the body
     // about that edge: driving along a 5 cm kerb at 2 m/s, 5 deg towards it, it rode
-    // the edge rolled 24 deg (and hit the walls beside the decks' walkways).
-    if (s.heldOnOneSide(com, toEigen(basis.getColumn(1)))) {
-      const double ground_z = std::cos(p.max_slope_deg * M_PI / 180.0);  // a slope it can hold: ground
+    // the edge rolled 24 deg (2 collisions on the decks' walkway). Only edges along the
+    // body (their normal within 45 deg of its lateral axis) trip it so; one across its
+    // way (a curb met nearly square, one front wheel climbing first) it climbs. Ground
+    // it can hold (within max_slope_deg) is no edge: a 19 deg ramp's normal has n.z 0.946.
+    const Eigen::Vector3d lateral = toEigen(basis.getColumn(1));
+    Eigen::Vector3d lateral_level(lateral.x(), lateral.y(), 0.0);
+    if (lateral_level.norm() > 1e-6 && s.heldOnOneSide(com, lateral)) {
+      lateral_level.normalize();
+      const double ground_z = std::cos(p.max_slope_deg * M_PI / 180.0);
       for (const Impl::Contact& c : s.touch_contacts) {
         Eigen::Vector3d n(c.n.x(), c.n.y(), 0.0);  // level part of the normal
         if (c.n.z() >= ground_z || n.norm() < 1e-6) continue;
         n.normalize();
+        if (std::abs(n.dot(lateral_level)) < std::sqrt(0.5)) continue;  // across the body's way
         const double into = v_new.dot(n);
         if (into < 0) v_new -= into * n;
       }

@@ -264,6 +264,36 @@ TEST(Vehicle, DrivesOverAFiveCentimetreCurbSlowlyAndAtAnAngle) {
   }
 }
 
+TEST(Vehicle, ACurbMetSlightlyOffSquareIsClimbedAndDrivenOn) {
+  // A 5 cm curb across the way, met 5-25 deg off square: one front wheel climbs first
+  // and the body, rolled, is for a moment held on one side. The one-sided hold must
+  // leave such an edge (across the body's way) alone: applied to every edge, it stopped
+  // the body at the curb, even threw it back (least forward speed -0.38 to 0.18 m/s,
+  // against 0.24-0.97 without; the decks, Ada seed 2 with the multi-level file, slid
+  // along the curb before ramp A and did not reach deck 1 in 300 s).
+  TriangleMesh m = flatFloor();
+  addBox(m, {2.0f, -10, 0}, {12.0f, 10, 0.05f});
+  for (const double yaw_deg : {5.0, 12.0, 20.0, 25.0}) {
+    for (const double speed : {1.0, 2.0}) {
+      Pose start;
+      start.yaw = yaw_deg * kDeg;
+      Vehicle v(m, start, VehicleParams{});
+      settle(v);
+      v.setCommand(speed, 0.0);
+      double slowest = speed;
+      for (int i = 0; i < static_cast<int>((5.0 / speed + 1.0) / v.dt()); ++i) {
+        v.step();
+        if (v.pose().position.x() > 1.0 && v.pose().position.x() < 3.0)
+          slowest = std::min(slowest, v.forwardSpeed());
+      }
+      EXPECT_GT(slowest, 0.15 * speed) << yaw_deg << " " << speed;  // slowed by the climb, not stopped
+      EXPECT_GT(v.pose().position.x(), 4.0) << yaw_deg << " " << speed;  // on across the curb
+      EXPECT_NEAR(v.pose().position.z(), 0.05, 0.01) << yaw_deg << " " << speed;
+      EXPECT_EQ(v.collisions(), 0) << yaw_deg << " " << speed;
+    }
+  }
+}
+
 TEST(Vehicle, AWheelGrazingACurbsEndAtSpeedNeitherTipsNorCounts) {
   // The end of a 5 cm curb (0.3 m deep, ending at y = 0) and the vehicle driving past it
   // with its left wheels over the end by 2-8 cm (the wheels' spheres, r 0.1 m, centred
