@@ -478,18 +478,20 @@ struct ExplorationPlanner::Impl {
       auto reachable = [&](int n) {
         return static_cast<size_t>(n) < sp.dist.size() && sp.dist[static_cast<size_t>(n)] < kInf;
       };
+      // A frontier a goal may be chosen from: open, not skipped this cycle, reachable.
+      auto candidate = [&](int n) { return open(n) && !skipped(n, time_s) && reachable(n); };
       auto utility = [&](int n) {
         return gain[static_cast<size_t>(n)] * std::exp(-pp.path_cost_weight * sp.dist[static_cast<size_t>(n)]);
       };
       int top = 0;
       if (whole)
         for (int n : frontiers)
-          if (open(n) && !skipped(n, time_s) && reachable(n)) top = std::max(top, tier(n));
+          if (candidate(n)) top = std::max(top, tier(n));
       auto best_of = [&](const auto& nodes) {
         int best = -1;
         double best_u = -1.0;
         for (int n : nodes) {
-          if (!open(n) || skipped(n, time_s) || !reachable(n) || tier(n) < top) continue;
+          if (!candidate(n) || tier(n) < top) continue;
           const double u = utility(n);
           if (u > best_u) best_u = u, best = n;  // ties: the lowest node index
         }
@@ -502,7 +504,7 @@ struct ExplorationPlanner::Impl {
       auto best_fresh = [&] {
         std::vector<std::pair<double, int>> cand;  // (-stored utility, node)
         for (int n : frontiers)
-          if (open(n) && !skipped(n, time_s) && reachable(n) && tier(n) >= top) cand.emplace_back(-utility(n), n);
+          if (candidate(n) && tier(n) >= top) cand.emplace_back(-utility(n), n);
         std::sort(cand.begin(), cand.end());
         int best = -1;
         double best_u = 0.0;
