@@ -33,11 +33,16 @@ constexpr double kTiltDamping = 0.9;       // per step: roll/pitch rates decay, 
 constexpr double kStallCommand = 0.5;      // m/s: only commands above this can stall
 constexpr double kStallFraction = 0.1;     // actual/commanded speed below this = stalled
 constexpr double kMeshMargin = 0.005;      // m: small margin on the world's triangles
-// A wheel contact whose face normal is this far from vertical (|n.z| below; as
-// obstacle_normal_z's default) and whose edge-to-centre direction rises at least
-// kEdgeNormalZ (the edge 0.3 r or more below the wheel's centre) is an edge the wheel rolls on.
-constexpr double kSteepNormalZ = 0.5;
+// A wheel contact whose face normal is steep (|n.z| below the vehicle's obstacle_normal_z)
+// and whose edge-to-centre direction rises at least kEdgeNormalZ (the edge 0.3 r or more
+// below the wheel's centre) is an edge the wheel rolls on.
 constexpr double kEdgeNormalZ = 0.3;
+
+// What the contact callback, a process-wide Bullet hook, needs of the vehicle whose
+// body it sees: reached through the body's user pointer.
+struct WheelEdgeRule {
+  double steep_normal_z = 0.5;  // VehicleParams::obstacle_normal_z
+};
 
 btVector3 toBt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
@@ -61,6 +66,8 @@ bool adjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* w0
   const bool b_is_wheel = w1->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
   if (a_is_wheel == b_is_wheel) return true;
   const btCollisionObjectWrapper* wheel = a_is_wheel ? w0 : w1;
+  const auto* rule = static_cast<const WheelEdgeRule*>(wheel->getCollisionObject()->getUserPointer());
+  if (rule == nullptr) return true;
   const btVector3 centre = wheel->getWorldTransform().getOrigin();
   const btVector3 on_mesh = a_is_wheel ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA();
   btVector3 g = centre - on_mesh;  // mesh to wheel centre
@@ -70,7 +77,7 @@ bool adjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* w0
   const btVector3 n_mesh_to_wheel = a_is_wheel ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
   // Only where the face is steep (a wall's or a curb's side) and the edge lies well below
   // the centre; on the ground and on walls beside the wheel nothing changes.
-  if (std::abs(n_mesh_to_wheel.z()) >= btScalar(kSteepNormalZ) || g.z() < btScalar(kEdgeNormalZ)) return true;
+  if (std::abs(n_mesh_to_wheel.z()) >= btScalar(rule->steep_normal_z) || g.z() < btScalar(kEdgeNormalZ)) return true;
   const btScalar r = static_cast<const btSphereShape*>(wheel->getCollisionShape())->getRadius();
   cp.m_distance1 = len - r;
   if (a_is_wheel) {
@@ -132,6 +139,7 @@ struct Vehicle::Impl {
   std::vector<Contact> obstacle_contacts;
   std::vector<Contact> step_contacts;  // wheels on the edge of a curb or step they can climb
   std::vector<Contact> touch_contacts;  // every contact touching, whatever its kind
+  WheelEdgeRule edge_rule;  // the body's user pointer, for the contact callback
 
   // Collision events.
   long collisions = 0;
@@ -345,6 +353,8 @@ Vehicle::Vehicle(const TriangleMesh& mesh, const Pose& start, const VehicleParam
   ci.m_restitution = 0;
   s.body = std::make_unique<btRigidBody>(ci);
   s.body->setActivationState(DISABLE_DEACTIVATION);
+  s.edge_rule.steep_normal_z = p.obstacle_normal_z;
+  s.body->setUserPointer(&s.edge_rule);
   // Continuous collision as a safety net against tunnelling through thin walls.
   s.body->setCcdMotionThreshold(static_cast<btScalar>(0.5 * s.wheel_r));
   s.body->setCcdSweptSphereRadius(static_cast<btScalar>(0.8 * s.wheel_r));
