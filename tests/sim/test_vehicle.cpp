@@ -32,6 +32,18 @@ void run(Vehicle& v, double forward, double yaw_rate, double seconds) {
 // Lets the body settle onto the ground after being placed.
 void settle(Vehicle& v) { run(v, 0, 0, 0.5); }
 
+// Drives straight at `forward` for `steps` physics steps; the largest |roll| or |pitch| on the way.
+double maxTiltDriving(Vehicle& v, double forward, int steps) {
+  v.setCommand(forward, 0.0);
+  double tilt = 0;
+  for (int i = 0; i < steps; ++i) {
+    v.step();
+    const Pose p = v.pose();
+    tilt = std::max({tilt, std::abs(p.roll), std::abs(p.pitch)});
+  }
+  return tilt;
+}
+
 TEST(Vehicle, RestsOnFlatGround) {
   Vehicle v(flatFloor(), Pose{}, VehicleParams{});
   EXPECT_DOUBLE_EQ(v.dt(), 1.0 / 200.0);
@@ -50,13 +62,7 @@ TEST(Vehicle, StraightTenSecondsAtTwoMetresPerSecond) {
   Vehicle v(flatFloor(), start, VehicleParams{});
   settle(v);
   const Eigen::Vector3d p0 = v.pose().position;
-  double max_tilt = 0;
-  v.setCommand(2.0, 0.0);
-  for (int i = 0; i < 2000; ++i) {
-    v.step();
-    const Pose p = v.pose();
-    max_tilt = std::max({max_tilt, std::abs(p.roll), std::abs(p.pitch)});
-  }
+  const double max_tilt = maxTiltDriving(v, 2.0, 2000);
   const Pose p = v.pose();
   // 0.8 s of acceleration at 2.5 m/s^2 (0.8 m) then 9.2 s at 2 m/s: 19.2 m.
   EXPECT_NEAR(p.position.x() - p0.x(), 19.2, 0.1);
@@ -307,12 +313,7 @@ TEST(Vehicle, AWheelGrazingACurbsEndAtSpeedNeitherTipsNorCounts) {
       start.position = {0, offset, 0};
       Vehicle v(m, start, VehicleParams{});
       settle(v);
-      v.setCommand(speed, 0.0);
-      double tilt = 0;
-      for (int i = 0; i < 1200; ++i) {
-        v.step();
-        tilt = std::max({tilt, std::abs(v.pose().pitch), std::abs(v.pose().roll)});
-      }
+      const double tilt = maxTiltDriving(v, speed, 1200);
       EXPECT_GT(v.pose().position.x(), 5.0) << offset << " " << speed;  // past the curb
       EXPECT_LT(tilt, 10 * kDeg) << offset << " " << speed;
       EXPECT_EQ(v.collisions(), 0) << offset << " " << speed;
@@ -336,12 +337,7 @@ TEST(Vehicle, DrivingAlongAKerbAngledTowardsItNeverRidesItsEdge) {
         start.yaw = yaw_deg * kDeg;
         Vehicle v(m, start, VehicleParams{});
         settle(v);
-        v.setCommand(speed, 0.0);
-        double tilt = 0;
-        for (int i = 0; i < 1000; ++i) {
-          v.step();
-          tilt = std::max({tilt, std::abs(v.pose().pitch), std::abs(v.pose().roll)});
-        }
+        const double tilt = maxTiltDriving(v, speed, 1000);
         EXPECT_LT(tilt, 10 * kDeg) << y0 << " " << yaw_deg << " " << speed;
         EXPECT_EQ(v.collisions(), 0) << y0 << " " << yaw_deg << " " << speed;
       }
